@@ -1,0 +1,42 @@
+# Two commands do everything on a fresh Debian 12 machine (as root):
+#   make run    install what is missing, build (Release), run the main example
+#   make test   install what is missing, build, run the whole test suite
+#               (Release, then AddressSanitizer + UBSan)
+.PHONY: all setup build build-asan run test test-release test-asan bench clean
+
+BUILD_DIR ?= build
+ASAN_DIR ?= build-asan
+CMAKE ?= cmake
+GENERATOR ?= Ninja
+SOLSPACE := $(BUILD_DIR)/bin/solspace
+
+all: build
+
+setup:
+	@scripts/setup
+
+build: setup
+	@$(CMAKE) -S . -B $(BUILD_DIR) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=Release > $(BUILD_DIR).configure.log || (cat $(BUILD_DIR).configure.log; exit 1)
+	@$(CMAKE) --build $(BUILD_DIR)
+
+build-asan: setup
+	@$(CMAKE) -S . -B $(ASAN_DIR) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOLSPACE_SANITIZE=ON -DSOLSPACE_BUILD_BENCH=OFF > $(ASAN_DIR).configure.log || (cat $(ASAN_DIR).configure.log; exit 1)
+	@$(CMAKE) --build $(ASAN_DIR)
+
+run: build
+	@scripts/run-main $(SOLSPACE)
+
+test: test-release test-asan
+
+test-release: build
+	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j 2
+
+test-asan: build-asan
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+		ctest --test-dir $(ASAN_DIR) --output-on-failure -j 2 -LE no-sanitizer
+
+bench: build
+	@scripts/run-benchmarks $(BUILD_DIR)
+
+clean:
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(BUILD_DIR).configure.log $(ASAN_DIR).configure.log out

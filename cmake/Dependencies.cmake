@@ -1,0 +1,35 @@
+# All dependencies come from Debian 12 packages installed by scripts/setup.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(muparser REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+
+# Debian ships two NLopt configs (nlopt and nlopt_cxx); both call themselves
+# NLopt. Pick the C library's config on purpose: nlopt.hpp is header-only on top
+# of it, and NLopt::nlopt is the target we link.
+find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt NO_DEFAULT_PATH)
+if(NOT TARGET NLopt::nlopt)
+  message(FATAL_ERROR "NLopt::nlopt not found; run scripts/setup")
+endif()
+
+find_path(LBFGSPP_INCLUDE_DIR LBFGS.h REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(solspace_gmsh INTERFACE)
+target_include_directories(solspace_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(solspace_gmsh INTERFACE ${GMSH_LIBRARY})
+
+if(SOLSPACE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(SOLSPACE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,46 @@
+# Project-wide compile flags and the helpers that declare modules, tests and benchmarks.
+add_library(solspace_flags INTERFACE)
+target_compile_options(solspace_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(SOLSPACE_SANITIZE)
+  target_compile_options(solspace_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(solspace_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# solspace_module(NAME SOURCES ... [DEPS public deps ...] [PRIVATE_DEPS ...])
+# declares the static library solspace_NAME (alias solspace::NAME). Public headers
+# live in include/solspace/NAME/.
+function(solspace_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(solspace_${name} STATIC ${M_SOURCES})
+  add_library(solspace::${name} ALIAS solspace_${name})
+  target_include_directories(solspace_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(solspace_${name} PUBLIC ${M_DEPS} solspace_flags PRIVATE ${M_PRIVATE_DEPS})
+endfunction()
+
+# solspace_test(NAME SOURCES ... DEPS ...) builds one GoogleTest executable and
+# registers its tests with ctest. Tests run from the project root, so that
+# examples/ and tests/data/ paths read naturally.
+function(solspace_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${T_DEPS} solspace_flags GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SOLSPACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             SOLSPACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_MODE PRE_TEST
+                       PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+endfunction()
+
+# solspace_bench(NAME SOURCES ... DEPS ...) builds one Google Benchmark executable.
+function(solspace_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  target_link_libraries(${name} PRIVATE ${B_DEPS} solspace_flags benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE SOLSPACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()

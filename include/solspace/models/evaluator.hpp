@@ -1,0 +1,64 @@
+#pragma once
+// Evaluator: owns the parallelism of model evaluation. Algorithms hand it a
+// batch of designs and get the results back in the same order; they never
+// start threads themselves. Results do not depend on the thread count,
+// because each design is evaluated independently and written to its own row.
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "solspace/core/evaluation.hpp"
+#include "solspace/core/matrix.hpp"
+#include "solspace/models/model.hpp"
+
+namespace solspace {
+
+struct EvaluationProgress {
+  std::size_t done = 0;
+  std::size_t total = 0;
+  double elapsed_s = 0.0;
+  // Estimated seconds left, from the rate so far (0 until a first chunk ends).
+  double remaining_s() const { return done == 0 ? 0.0 : elapsed_s * static_cast<double>(total - done) / static_cast<double>(done); }
+};
+using ProgressCallback = std::function<void(const EvaluationProgress&)>;
+
+struct EvaluatorOptions {
+  unsigned threads = 0;          // 0: all hardware threads
+  std::size_t batch_size = 0;    // designs per model call; 0: the model's preference
+  ProgressCallback progress;     // called on the calling thread, about every progress_interval
+  std::chrono::milliseconds progress_interval{500};
+
+  bool IsValid(std::string* why = nullptr) const;
+};
+
+class Evaluator {
+ public:
+  explicit Evaluator(Model model, EvaluatorOptions options = {});
+
+  // Evaluates every row of `designs`. Failed designs are marked with their
+  // reason; non-finite QoI values count as failures. Never throws for a
+  // model failure.
+  EvaluationBatch evaluate(const Matrix& designs);
+  EvaluationBatch evaluate_one(std::span<const double> design);
+
+  const Model& model() const { return model_; }
+  unsigned threads() const { return threads_; }
+  // Designs evaluated through this evaluator so far.
+  std::size_t evaluations() const { return evaluations_; }
+  void set_progress(ProgressCallback cb) { options_.progress = std::move(cb); }
+
+ private:
+  void evaluate_range(const Model& model, const Matrix& designs, std::size_t first, std::size_t count,
+                      EvaluationBatch& out) const;
+
+  Model model_;
+  EvaluatorOptions options_;
+  unsigned threads_ = 1;
+  std::vector<Model> copies_;  // one per worker for ThreadSafety::basic
+  std::vector<std::string> names_;
+  std::size_t evaluations_ = 0;
+};
+
+}  // namespace solspace

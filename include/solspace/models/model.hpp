@@ -1,0 +1,116 @@
+#pragma once
+// Model: the type-erased system model (in the manner of pagmo2's `problem`).
+// It maps a batch of designs (rows, in the problem's variable order) to QoI
+// values, or to a failure with its reason, per design.
+//
+// Any type T with these members can be wrapped in a Model:
+//   std::vector<std::string> output_names() const;     // the QoIs it computes
+//   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
+//        // `out` is already sized designs.rows() x output_names().size(), all ok
+//        // with NaN values; write values, or call out.fail(i, reason).
+// and optionally
+//   ThreadSafety thread_safety() const;   // default: ThreadSafety::basic
+//   std::string name() const;             // default: "model"
+//   std::size_t preferred_batch_size() const;  // default: 1024
+//
+// An exception thrown by evaluate() fails the designs of that call; the
+// Evaluator then retries them one by one so that only the culprit fails.
+#include <concepts>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "solspace/core/evaluation.hpp"
+#include "solspace/core/matrix.hpp"
+
+namespace solspace {
+
+// The thread-safety levels of pagmo2:
+//   none     - one instance at a time; the Evaluator serialises calls;
+//   basic    - distinct copies may run concurrently; the Evaluator gives each
+//              worker thread its own copy;
+//   constant - concurrent evaluate() calls on one instance are safe.
+enum class ThreadSafety { none, basic, constant };
+std::string to_string(ThreadSafety t);
+
+namespace detail {
+template <typename T>
+concept HasThreadSafety = requires(const T& t) { { t.thread_safety() } -> std::convertible_to<ThreadSafety>; };
+template <typename T>
+concept HasName = requires(const T& t) { { t.name() } -> std::convertible_to<std::string>; };
+template <typename T>
+concept HasBatchSize = requires(const T& t) { { t.preferred_batch_size() } -> std::convertible_to<std::size_t>; };
+}  // namespace detail
+
+template <typename T>
+concept ModelImplementation = std::copy_constructible<T> && requires(const T& t, const Matrix& x, EvaluationBatch& out) {
+  { t.output_names() } -> std::convertible_to<std::vector<std::string>>;
+  t.evaluate(x, out);
+};
+
+class Model {
+ public:
+  Model() = default;
+  template <ModelImplementation T>
+    requires(!std::is_same_v<std::remove_cvref_t<T>, Model>)
+  Model(T impl) : impl_(std::make_shared<Holder<T>>(std::move(impl))) {}  // NOLINT: implicit on purpose
+
+  bool empty() const { return !impl_; }
+  std::vector<std::string> output_names() const { return impl_->output_names(); }
+  std::size_t outputs() const { return impl_->output_names().size(); }
+  ThreadSafety thread_safety() const { return impl_->thread_safety(); }
+  std::string name() const { return impl_->name(); }
+  std::size_t preferred_batch_size() const { return impl_->preferred_batch_size(); }
+
+  // Evaluates a batch on the calling thread. Use Evaluator for parallel work.
+  EvaluationBatch evaluate(const Matrix& designs) const;
+  void evaluate(const Matrix& designs, EvaluationBatch& out) const { impl_->evaluate(designs, out); }
+
+  // A deep copy (a new instance of the implementation), for per-thread use.
+  Model clone() const { Model m; m.impl_ = impl_->clone(); return m; }
+
+  // Access to the wrapped implementation; nullptr when T is not the type held.
+  template <typename T>
+  const T* extract() const {
+    auto* h = dynamic_cast<const Holder<T>*>(impl_.get());
+    return h ? &h->value : nullptr;
+  }
+
+ private:
+  struct Concept {
+    virtual ~Concept() = default;
+    virtual std::vector<std::string> output_names() const = 0;
+    virtual void evaluate(const Matrix& designs, EvaluationBatch& out) const = 0;
+    virtual ThreadSafety thread_safety() const = 0;
+    virtual std::string name() const = 0;
+    virtual std::size_t preferred_batch_size() const = 0;
+    virtual std::shared_ptr<Concept> clone() const = 0;
+  };
+  template <typename T>
+  struct Holder final : Concept {
+    explicit Holder(T v) : value(std::move(v)) {}
+    std::vector<std::string> output_names() const override { return value.output_names(); }
+    void evaluate(const Matrix& designs, EvaluationBatch& out) const override { value.evaluate(designs, out); }
+    ThreadSafety thread_safety() const override {
+      if constexpr (detail::HasThreadSafety<T>) return value.thread_safety();
+      else return ThreadSafety::basic;
+    }
+    std::string name() const override {
+      if constexpr (detail::HasName<T>) return value.name();
+      else return "model";
+    }
+    std::size_t preferred_batch_size() const override {
+      if constexpr (detail::HasBatchSize<T>) return value.preferred_batch_size();
+      else return 1024;
+    }
+    std::shared_ptr<Concept> clone() const override { return std::make_shared<Holder<T>>(value); }
+    T value;
+  };
+  // Shared: copies of a Model share one implementation. clone() makes a new one.
+  std::shared_ptr<Concept> impl_;
+};
+
+}  // namespace solspace

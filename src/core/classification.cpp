@@ -1,0 +1,67 @@
+#include "solspace/core/classification.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace solspace {
+
+std::string_view to_string(DesignClass c) {
+  switch (c) {
+    case DesignClass::good: return "good";
+    case DesignClass::bad: return "bad";
+    case DesignClass::failed: return "failed";
+  }
+  return "?";
+}
+
+std::size_t ClassifiedBatch::count(DesignClass c) const {
+  return static_cast<std::size_t>(std::count(classes.begin(), classes.end(), c));
+}
+
+std::vector<std::size_t> ClassifiedBatch::violated(std::size_t i) const {
+  std::vector<std::size_t> v;
+  if (classes[i] != DesignClass::bad) return v;
+  for (Eigen::Index r = 0; r < margins.cols(); ++r)
+    if (margins(static_cast<Eigen::Index>(i), r) < 0.0) v.push_back(static_cast<std::size_t>(r));
+  return v;
+}
+
+std::string ClassifiedBatch::violated_names(const Problem& problem, std::size_t i) const {
+  std::string s;
+  for (auto r : violated(i)) {
+    if (!s.empty()) s += ';';
+    s += problem.requirements[r].qoi;
+  }
+  return s;
+}
+
+ClassifiedBatch classify(const Problem& problem, const EvaluationBatch& results) {
+  const auto n = results.size();
+  const auto nr = problem.requirements.size();
+  ClassifiedBatch c;
+  c.margins.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(nr));
+  c.classes.resize(n);
+  c.worst_margin.resize(n);
+  constexpr double minus_inf = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    if (!results.ok(i)) {
+      c.margins.row(row).setConstant(minus_inf);
+      c.classes[i] = DesignClass::failed;
+      c.worst_margin[i] = minus_inf;
+      continue;
+    }
+    double worst = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < nr; ++r) {
+      const auto& req = problem.requirements[r];
+      const double m = req.margin(results.values(row, static_cast<Eigen::Index>(req.qoi_index)));
+      c.margins(row, static_cast<Eigen::Index>(r)) = m;
+      worst = std::min(worst, m);
+    }
+    c.worst_margin[i] = worst;
+    c.classes[i] = worst >= 0.0 ? DesignClass::good : DesignClass::bad;
+  }
+  return c;
+}
+
+}  // namespace solspace

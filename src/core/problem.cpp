@@ -1,0 +1,68 @@
+#include "solspace/core/problem.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace solspace {
+
+double Requirement::margin(double value) const {
+  if (std::isnan(value)) return -std::numeric_limits<double>::infinity();
+  double m = std::numeric_limits<double>::infinity();
+  if (max) m = std::min(m, *max - value);
+  if (min) m = std::min(m, value - *min);
+  return m / scale;
+}
+
+std::string Requirement::describe() const {
+  if (min && max) return fmt::format("{} <= {} <= {}", *min, qoi, *max);
+  if (max) return fmt::format("{} <= {}", qoi, *max);
+  if (min) return fmt::format("{} >= {}", qoi, *min);
+  return qoi;
+}
+
+Box Problem::design_space() const {
+  std::vector<double> lo, hi;
+  lo.reserve(variables.size());
+  hi.reserve(variables.size());
+  for (const auto& v : variables) {
+    lo.push_back(v.lower);
+    hi.push_back(v.upper);
+  }
+  return Box(std::move(lo), std::move(hi));
+}
+
+std::vector<double> Problem::reference() const {
+  std::vector<double> r;
+  r.reserve(variables.size());
+  for (const auto& v : variables) r.push_back(v.reference);
+  return r;
+}
+
+std::optional<std::size_t> Problem::variable_index(const std::string& n) const {
+  for (std::size_t i = 0; i < variables.size(); ++i)
+    if (variables[i].name == n) return i;
+  return std::nullopt;
+}
+
+std::optional<std::size_t> Problem::qoi_index(const std::string& n) const {
+  for (std::size_t i = 0; i < qois.size(); ++i)
+    if (qois[i].name == n) return i;
+  return std::nullopt;
+}
+
+const NamedDesign* Problem::find_design(const std::string& n) const {
+  for (const auto& d : designs)
+    if (d.name == n) return &d;
+  return nullptr;
+}
+
+const NamedBox* Problem::find_box(const std::string& n) const {
+  for (const auto& b : boxes)
+    if (b.name == n) return &b;
+  return nullptr;
+}
+
+std::string Problem::origin() const { return source.empty() ? std::string("problem") : source.string(); }
+
+}  // namespace solspace

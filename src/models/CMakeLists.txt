@@ -1,0 +1,3 @@
+solspace_module(models
+  SOURCES registry.cpp evaluator.cpp
+  DEPS solspace::core Threads::Threads)
