@@ -1,3 +1,3 @@
 solspace_module(core
-  SOURCES box.cpp problem.cpp evaluation.cpp classification.cpp toml_reader.cpp
+  SOURCES box.cpp problem.cpp evaluation.cpp classification.cpp toml_reader.cpp csv.cpp files.cpp
   DEPS Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
