@@ -1,0 +1,193 @@
+#include "solspace/mbs/elements.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace solspace::mbs {
+
+double step(double x, double x0, double h0, double x1, double h1) {
+  if (x <= x0) return h0;
+  if (x >= x1) return h1;
+  const double d = (x - x0) / (x1 - x0);
+  return h0 + (h1 - h0) * d * d * (3.0 - 2.0 * d);
+}
+
+namespace {
+void require(bool ok, const std::string& element, const char* what) {
+  if (!ok) throw std::invalid_argument(fmt::format("mbs: {}: {}", element, what));
+}
+bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
+}  // namespace
+
+// ---------------------------------------------------------------- Bushing
+
+Bushing::Bushing(std::string name, int body_a, Vec2 point_a, int body_b, Vec2 point_b, BushingProperties properties)
+    : ForceElement(std::move(name)), a_(body_a), b_(body_b), pa_(std::move(point_a)), pb_(std::move(point_b)),
+      p_(std::move(properties)) {
+  require(a_ != b_, this->name(), "connects a body to itself");
+  require(finite_nonnegative(p_.stiffness_x) && finite_nonnegative(p_.stiffness_z) &&
+              finite_nonnegative(p_.stiffness_rotation),
+          this->name(), "stiffnesses must be finite and >= 0");
+  require(finite_nonnegative(p_.damping_x) && finite_nonnegative(p_.damping_z) &&
+              finite_nonnegative(p_.damping_rotation),
+          this->name(), "damping must be finite and >= 0");
+}
+
+BushingDeflection Bushing::deflection(const Kinematics& kin) const {
+  BushingDeflection d;
+  const Rotation axes = kin.rotation(a_) * Rotation(p_.frame_angle);
+  const Vec2 ra = kin.point_position(a_, pa_);
+  const Vec2 rb = kin.point_position(b_, pb_);
+  const Vec2 rel = rb - ra;
+  // d/dt of axes^T rel: the relative velocity seen from the rotating axes.
+  const Vec2 rel_rate = kin.point_velocity(b_, pb_) - kin.point_velocity(a_, pa_) - kin.angular_velocity(a_) * perp(rel);
+  d.translation = axes.inverse_times(rel);
+  d.translation_rate = axes.inverse_times(rel_rate);
+  d.rotation = kin.angle(b_) - kin.angle(a_) - p_.reference_angle;
+  d.rotation_rate = kin.angular_velocity(b_) - kin.angular_velocity(a_);
+  return d;
+}
+
+void Bushing::load_on_b(const Kinematics& kin, Vec2& force, double& torque) const {
+  const BushingDeflection d = deflection(kin);
+  const Vec2 local(-p_.stiffness_x * d.translation.x() - p_.damping_x * d.translation_rate.x() + p_.preload_force.x(),
+                   -p_.stiffness_z * d.translation.y() - p_.damping_z * d.translation_rate.y() + p_.preload_force.y());
+  force = (kin.rotation(a_) * Rotation(p_.frame_angle)) * local;
+  torque = -p_.stiffness_rotation * d.rotation - p_.damping_rotation * d.rotation_rate + p_.preload_torque;
+}
+
+void Bushing::apply(const Kinematics& kin, std::span<const double>, Forces& forces, std::span<double>) const {
+  Vec2 f;
+  double torque = 0.0;
+  load_on_b(kin, f, torque);
+  const Vec2 at = kin.point_position(b_, pb_);
+  forces.add_force(b_, at, f);
+  forces.add_force(a_, at, -f);
+  forces.add_torque(b_, torque);
+  forces.add_torque(a_, -torque);
+}
+
+double Bushing::potential_energy(const Kinematics& kin, std::span<const double>) const {
+  const BushingDeflection d = deflection(kin);
+  const Vec2& t = d.translation;
+  return 0.5 * (p_.stiffness_x * t.x() * t.x() + p_.stiffness_z * t.y() * t.y() +
+                p_.stiffness_rotation * d.rotation * d.rotation) -
+         p_.preload_force.dot(t) - p_.preload_torque * d.rotation;
+}
+
+// ----------------------------------------------------------- SpringDamper
+
+SpringDamper::SpringDamper(std::string name, int body_a, Vec2 point_a, int body_b, Vec2 point_b,
+                           SpringDamperProperties properties)
+    : ForceElement(std::move(name)), a_(body_a), b_(body_b), pa_(std::move(point_a)), pb_(std::move(point_b)),
+      p_(std::move(properties)) {
+  require(a_ != b_, this->name(), "connects a body to itself");
+  require(finite_nonnegative(p_.stiffness) && finite_nonnegative(p_.damping), this->name(),
+          "stiffness and damping must be finite and >= 0");
+  require(finite_nonnegative(p_.free_length) && std::isfinite(p_.preload), this->name(),
+          "free length must be finite and >= 0, preload finite");
+}
+
+double SpringDamper::length(const Kinematics& kin) const {
+  return (kin.point_position(b_, pb_) - kin.point_position(a_, pa_)).norm();
+}
+
+double SpringDamper::tension(const Kinematics& kin) const {
+  const Vec2 rel = kin.point_position(b_, pb_) - kin.point_position(a_, pa_);
+  const double len = rel.norm();
+  if (len <= 0.0) return p_.preload - p_.stiffness * p_.free_length;
+  const Vec2 e = rel / len;
+  const double rate = e.dot(kin.point_velocity(b_, pb_) - kin.point_velocity(a_, pa_));
+  return p_.stiffness * (len - p_.free_length) + p_.damping * rate + p_.preload;
+}
+
+void SpringDamper::apply(const Kinematics& kin, std::span<const double>, Forces& forces, std::span<double>) const {
+  const Vec2 ra = kin.point_position(a_, pa_);
+  const Vec2 rb = kin.point_position(b_, pb_);
+  const Vec2 rel = rb - ra;
+  const double len = rel.norm();
+  if (len <= 0.0) return;  // no direction: the points coincide
+  const Vec2 e = rel / len;
+  const double rate = e.dot(kin.point_velocity(b_, pb_) - kin.point_velocity(a_, pa_));
+  const double t = p_.stiffness * (len - p_.free_length) + p_.damping * rate + p_.preload;
+  forces.add_force(b_, rb, -t * e);
+  forces.add_force(a_, ra, t * e);
+}
+
+double SpringDamper::potential_energy(const Kinematics& kin, std::span<const double>) const {
+  const double ext = length(kin) - p_.free_length;
+  return 0.5 * p_.stiffness * ext * ext + p_.preload * ext;
+}
+
+// ---------------------------------------------------------- ImpactContact
+
+ImpactContact::ImpactContact(std::string name, int body, Vec2 point, ImpactProperties properties, Vec2 surface_point,
+                             Vec2 normal)
+    : ForceElement(std::move(name)), body_(body), point_(std::move(point)), p_(std::move(properties)),
+      surface_point_(std::move(surface_point)) {
+  require(body_ != kGround, this->name(), "the contact point must be on a body");
+  require(finite_nonnegative(p_.stiffness) && std::isfinite(p_.exponent) && p_.exponent >= 1.0, this->name(),
+          "stiffness must be >= 0 and the exponent >= 1");
+  require(finite_nonnegative(p_.max_damping) && std::isfinite(p_.penetration_depth) && p_.penetration_depth > 0.0,
+          this->name(), "damping must be >= 0 and the penetration depth > 0");
+  require(finite_nonnegative(p_.friction_coefficient) && std::isfinite(p_.friction_velocity) &&
+              p_.friction_velocity > 0.0,
+          this->name(), "friction coefficient must be >= 0 and the friction velocity > 0");
+  const double len = normal.norm();
+  require(len > 0.0 && std::isfinite(len), this->name(), "the surface normal must be a nonzero vector");
+  normal_ = normal / len;
+  tangent_ = Vec2(normal_.y(), -normal_.x());
+}
+
+void ImpactContact::gap(const Kinematics& kin, double& gap, double& rate) const {
+  gap = (kin.point_position(body_, point_) - surface_point_).dot(normal_);
+  rate = kin.point_velocity(body_, point_).dot(normal_);
+}
+
+void ImpactContact::contact_force(const Kinematics& kin, double& normal, double& tangential) const {
+  normal = 0.0;
+  tangential = 0.0;
+  const Vec2 r = kin.point_position(body_, point_);
+  const double delta = (surface_point_ - r).dot(normal_);
+  if (delta <= 0.0) return;
+  const Vec2 v = kin.point_velocity(body_, point_);
+  const double delta_rate = -v.dot(normal_);
+  const double fn = p_.stiffness * std::pow(delta, p_.exponent) +
+                    step(delta, 0.0, 0.0, p_.penetration_depth, p_.max_damping) * delta_rate;
+  if (fn <= 0.0) return;  // the damper never pulls the body onto the ground
+  normal = fn;
+  const double vt = v.dot(tangent_);
+  tangential = -p_.friction_coefficient * fn * vt / std::sqrt(vt * vt + p_.friction_velocity * p_.friction_velocity);
+}
+
+void ImpactContact::apply(const Kinematics& kin, std::span<const double>, Forces& forces, std::span<double>) const {
+  double fn = 0.0, ft = 0.0;
+  contact_force(kin, fn, ft);
+  if (fn == 0.0) return;
+  forces.add_force(body_, kin.point_position(body_, point_), fn * normal_ + ft * tangent_);
+}
+
+double ImpactContact::potential_energy(const Kinematics& kin, std::span<const double>) const {
+  const double delta = (surface_point_ - kin.point_position(body_, point_)).dot(normal_);
+  if (delta <= 0.0) return 0.0;
+  return p_.stiffness * std::pow(delta, p_.exponent + 1.0) / (p_.exponent + 1.0);
+}
+
+// -------------------------------------------------------------- PointLoad
+
+PointLoad::PointLoad(std::string name, int body, Vec2 point, Vec2 force)
+    : ForceElement(std::move(name)), body_(body), point_(std::move(point)), force_(std::move(force)) {
+  require(force_.allFinite(), this->name(), "the force must be finite");
+}
+
+void PointLoad::apply(const Kinematics& kin, std::span<const double>, Forces& forces, std::span<double>) const {
+  forces.add_force(body_, kin.point_position(body_, point_), force_);
+}
+
+double PointLoad::potential_energy(const Kinematics& kin, std::span<const double>) const {
+  return -force_.dot(kin.point_position(body_, point_));
+}
+
+}  // namespace solspace::mbs

@@ -1,0 +1,166 @@
+#include "solspace/mbs/statics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+namespace solspace::mbs {
+
+bool StaticOptions::IsValid(std::string* why) const {
+  auto bad = [why](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(residual_tolerance > 0.0)) return bad("residual_tolerance must be > 0");
+  if (!(step_tolerance >= 0.0)) return bad("step_tolerance must be >= 0");
+  if (max_iterations < 1) return bad("max_iterations must be >= 1");
+  if (!(difference_step > 0.0 && difference_step < 1e-2)) return bad("difference_step must be in (0, 0.01)");
+  if (!(max_update > 0.0)) return bad("max_update must be > 0");
+  return true;
+}
+
+std::string StaticSummary::BriefReport() const {
+  return fmt::format("static equilibrium {} after {} iterations, residual {:.3g}{}{}",
+                     converged ? "converged" : "NOT converged", iterations, residual, message.empty() ? "" : ": ",
+                     message);
+}
+
+namespace {
+using Vector = CoordinateVector;
+
+double max_abs(const Vector& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+}  // namespace
+
+StaticSummary solve_static(const System& system, State& state, const StaticOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("StaticOptions: " + why);
+  const int n = system.coordinates();
+  std::vector<int> free;
+  for (int k = 0; k < n; ++k)
+    if (std::find(options.locked.begin(), options.locked.end(), k) == options.locked.end()) free.push_back(k);
+  const int nf = static_cast<int>(free.size());
+  for (auto& v : state.u()) v = 0.0;
+
+  Workspace ws = system.make_workspace();
+  Vector full(n);
+  auto residual = [&](std::vector<double>& y, Vector& r) {
+    system.static_residual(state.time, y, ws, full);
+    r.resize(nf);
+    for (int i = 0; i < nf; ++i) r(i) = full(free[static_cast<std::size_t>(i)]);
+  };
+
+  StaticSummary summary;
+  Vector r, rp, rm, trial_r;
+  residual(state.y, r);
+  summary.residual = max_abs(r);
+  if (nf == 0 || summary.residual <= options.residual_tolerance) {
+    summary.converged = r.allFinite();
+    return summary;
+  }
+  CoordinateMatrix jac(nf, nf);
+  std::vector<double> trial = state.y;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    summary.iterations = it;
+    if (!r.allFinite()) {
+      summary.message = "the residual is not finite";
+      return summary;
+    }
+    // Central-difference Jacobian dQ/dq over the free coordinates.
+    for (int j = 0; j < nf; ++j) {
+      const auto k = static_cast<std::size_t>(free[static_cast<std::size_t>(j)]);
+      const double q0 = state.y[k];
+      const double h = options.difference_step * std::max(1.0, std::abs(q0));
+      state.y[k] = q0 + h;
+      residual(state.y, rp);
+      state.y[k] = q0 - h;
+      residual(state.y, rm);
+      state.y[k] = q0;
+      jac.col(j) = (rp - rm) / (2.0 * h);
+    }
+    Eigen::FullPivLU<CoordinateMatrix> lu(jac);
+    if (!lu.isInvertible()) {
+      summary.message = "the stiffness matrix is singular (a coordinate without static stiffness: lock it)";
+      return summary;
+    }
+    Vector dq = lu.solve(-r);
+    const double biggest = max_abs(dq);
+    if (biggest > options.max_update) dq *= options.max_update / biggest;
+    // Backtracking: accept the first fraction of the update that lowers the residual.
+    const double r0 = r.norm();
+    double lambda = 1.0;
+    bool improved = false;
+    for (int ls = 0; ls < 30; ++ls, lambda *= 0.5) {
+      trial = state.y;
+      for (int j = 0; j < nf; ++j) trial[static_cast<std::size_t>(free[static_cast<std::size_t>(j)])] += lambda * dq(j);
+      residual(trial, trial_r);
+      if (trial_r.allFinite() && trial_r.norm() < r0) {
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) {
+      summary.residual = max_abs(r);
+      summary.converged = summary.residual <= options.residual_tolerance;
+      if (!summary.converged) summary.message = "the line search found no lower residual";
+      return summary;
+    }
+    state.y = trial;
+    r = trial_r;
+    summary.residual = max_abs(r);
+    if (summary.residual <= options.residual_tolerance || lambda * max_abs(dq) <= options.step_tolerance) {
+      summary.converged = summary.residual <= options.residual_tolerance;
+      if (!summary.converged) summary.message = "the update vanished before the residual did";
+      return summary;
+    }
+  }
+  summary.message = fmt::format("no convergence in {} iterations", options.max_iterations);
+  return summary;
+}
+
+LinearModel linearize(const System& system, const State& state, bool frozen_drives, double difference_step) {
+  const int n = system.coordinates();
+  Workspace ws = system.make_workspace();
+  std::vector<double> y = state.y;
+  LinearModel lin;
+  lin.mass.setZero(n, n);
+  lin.damping.setZero(n, n);
+  lin.stiffness.setZero(n, n);
+  auto forces = [&](std::vector<double>& yy, Vector& q) {
+    system.compute_kinematics(state.time, yy, ws, frozen_drives);
+    system.compute_forces(yy, ws, {});
+    system.assemble(ws);
+    q = ws.generalized_force;
+  };
+  Vector qp, qm;
+  forces(y, qp);
+  lin.mass = ws.mass;
+  for (int j = 0; j < 2 * n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const double v0 = y[k];
+    const double h = difference_step * std::max(1.0, std::abs(v0));
+    y[k] = v0 + h;
+    forces(y, qp);
+    y[k] = v0 - h;
+    forces(y, qm);
+    y[k] = v0;
+    const Vector col = -(qp - qm) / (2.0 * h);
+    if (j < n) lin.stiffness.col(j) = col;
+    else lin.damping.col(j - n) = col;
+  }
+  return lin;
+}
+
+std::vector<double> natural_frequencies(const LinearModel& model) {
+  const CoordinateMatrix k = 0.5 * (model.stiffness + model.stiffness.transpose());
+  Eigen::GeneralizedSelfAdjointEigenSolver<CoordinateMatrix> solver(k, model.mass);
+  std::vector<double> f;
+  for (Eigen::Index i = 0; i < solver.eigenvalues().size(); ++i)
+    f.push_back(std::sqrt(std::max(0.0, solver.eigenvalues()(i))) / (2.0 * kPi));
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+}  // namespace solspace::mbs
