@@ -1,3 +1,4 @@
 solspace_module(core
-  SOURCES box.cpp problem.cpp evaluation.cpp classification.cpp toml_reader.cpp csv.cpp files.cpp
-  DEPS Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
+  SOURCES box.cpp problem.cpp evaluation.cpp classification.cpp toml_reader.cpp csv.cpp files.cpp samples.cpp box_file.cpp
+  DEPS Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

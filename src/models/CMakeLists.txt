@@ -1,3 +1,4 @@
 solspace_module(models
-  SOURCES registry.cpp evaluator.cpp
-  DEPS solspace::core Threads::Threads)
+  SOURCES registry.cpp evaluator.cpp expression.cpp command.cpp
+  DEPS solspace::core Threads::Threads
+  PRIVATE_DEPS muparser::muparser)

@@ -128,10 +128,10 @@ EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
     pool.reserve(workers);
     for (unsigned w = 0; w < workers; ++w) pool.emplace_back(work, w);
     std::unique_lock lock(m);
-    while (running.load() > 0) {
-      cv.wait_for(lock, options_.progress_interval, [&] { return running.load() == 0; });
+    for (bool finished = false; !finished;) {
+      finished = cv.wait_for(lock, options_.progress_interval, [&] { return running.load() == 0; });
       lock.unlock();
-      report();
+      report();  // the last report, after every worker is done, shows the total
       lock.lock();
     }
   }

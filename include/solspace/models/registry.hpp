@@ -30,6 +30,7 @@ struct ModelType {
   std::string name;
   std::string summary;
   ModelFactory factory;
+  std::vector<std::string> qoi_keys;  // keys a [[qoi]] entry may add for this model (e.g. "expression")
 };
 
 // Registering a name twice replaces the factory (tests use this).

@@ -1,0 +1,121 @@
+#include "common.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "solspace/core/csv.hpp"
+#include "solspace/core/error.hpp"
+
+namespace solspace::cli {
+
+LoadedProblem load(const std::string& path, bool quiet) {
+  LoadedProblem lp = load_problem(path);
+  if (!quiet)
+    for (const auto& w : lp.warnings) fmt::print(stderr, "warning: {}: {}\n", path, w);
+  return lp;
+}
+
+std::vector<double> select_design(const Problem& problem, const std::string& design_name,
+                                  const std::vector<std::string>& assignments) {
+  std::vector<double> x;
+  const std::string name = design_name.empty() ? "reference" : design_name;
+  const NamedDesign* d = problem.find_design(name);
+  if (!d) {
+    std::string list;
+    for (const auto& nd : problem.designs) list += (list.empty() ? "" : ", ") + nd.name;
+    throw InputError(fmt::format("--design: no design named '{}' in {}; named designs: {}", name, problem.origin(), list));
+  }
+  x = d->values;
+  for (const auto& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("--set '{}': expected VAR=VALUE", a));
+    const std::string var = a.substr(0, eq);
+    const auto value = parse_double(a.substr(eq + 1));
+    if (!value) throw InputError(fmt::format("--set '{}': '{}' is not a number", a, a.substr(eq + 1)));
+    x = apply_assignments(problem, std::move(x), {{var, *value}}, fmt::format("--set {}", a));
+  }
+  return x;
+}
+
+std::string fmt_num(double v, int significant) {
+  if (std::isnan(v)) return "nan";
+  return fmt::format("{:.{}g}", v, significant);
+}
+
+std::string text_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size() && c < width.size(); ++c) width[c] = std::max(width[c], r[c].size());
+  auto numeric = [](const std::string& s) { return !s.empty() && parse_double(s).has_value(); };
+  std::string out;
+  auto line = [&](const std::vector<std::string>& r) {
+    for (std::size_t c = 0; c < width.size(); ++c) {
+      const std::string cell = c < r.size() ? r[c] : "";
+      const std::size_t pad = width[c] - cell.size();
+      if (c) out += "  ";
+      if (numeric(cell)) out += std::string(pad, ' ') + cell;
+      else out += cell + (c + 1 < width.size() ? std::string(pad, ' ') : "");
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    out += '\n';
+  };
+  line(header);
+  std::vector<std::string> rule;
+  for (auto w : width) rule.push_back(std::string(w, '-'));
+  line(rule);
+  for (const auto& r : rows) line(r);
+  return out;
+}
+
+nlohmann::ordered_json design_json(const Problem& problem, std::span<const double> design, const EvaluationBatch& r,
+                                   const ClassifiedBatch& c, std::size_t i) {
+  using json = nlohmann::ordered_json;
+  json j;
+  j["design"] = json::object();
+  for (std::size_t v = 0; v < problem.variables.size(); ++v) j["design"][problem.variables[v].name] = design[v];
+  const bool ok = r.ok(i);
+  j["qoi"] = json::object();
+  for (std::size_t q = 0; q < problem.qois.size(); ++q)
+    j["qoi"][problem.qois[q].name] = ok ? json(r.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(q))) : json(nullptr);
+  j["margins"] = json::object();
+  for (std::size_t k = 0; k < problem.requirements.size(); ++k)
+    j["margins"][problem.requirements[k].id] =
+        ok ? json(c.margins(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k))) : json(nullptr);
+  j["good"] = c.good(i);
+  j["violated"] = json::array();
+  for (auto k : c.violated(i)) j["violated"].push_back(problem.requirements[k].qoi);
+  j["status"] = ok ? "ok" : "failed";
+  j["error"] = r.errors[i];
+  return j;
+}
+
+namespace {
+bool g_progress_shown = false;
+}
+
+ProgressCallback progress_printer(std::string label) {
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto last = std::make_shared<double>(-1e9);
+  return [label = std::move(label), tty, last](const EvaluationProgress& p) {
+    // Quiet for short jobs; on a terminal redraw one line, otherwise a line every 10 s.
+    if (p.elapsed_s < 2.0 || p.done == p.total) return;
+    if (!tty && p.elapsed_s - *last < 10.0) return;
+    *last = p.elapsed_s;
+    const double left = p.remaining_s();
+    fmt::print(stderr, "{}{}: {}/{} evaluations done, {} left, about {:.0f} s remaining{}", tty ? "\r" : "", label, p.done,
+               p.total, p.total - p.done, left, tty ? "   " : "\n");
+    g_progress_shown = tty;
+  };
+}
+
+void end_progress() {
+  if (g_progress_shown) fmt::print(stderr, "\n");
+  g_progress_shown = false;
+}
+
+}  // namespace solspace::cli

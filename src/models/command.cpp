@@ -1,0 +1,317 @@
+#include "solspace/models/command.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "solspace/core/csv.hpp"
+#include "solspace/core/error.hpp"
+#include "solspace/core/files.hpp"
+#include "solspace/core/toml_reader.hpp"
+
+extern char** environ;
+
+namespace solspace {
+namespace fs = std::filesystem;
+
+bool CommandSpec::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (command.empty()) return fail("command is empty");
+  if (qois.empty()) return fail("no QoIs to read back");
+  if (timeout.count() <= 0) return fail("timeout must be positive");
+  if (batch_size == 0) return fail("batch_size must be at least 1");
+  return true;
+}
+
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += to.size()) s.replace(p, from.size(), to);
+  return s;
+}
+
+std::string tail_of_file(const fs::path& p, std::size_t max_chars = 400) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return {};
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  if (s.size() > max_chars) s = "..." + s.substr(s.size() - max_chars);
+  for (auto& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+fs::path make_batch_dir(const fs::path& parent) {
+  fs::create_directories(parent);
+  std::string templ = (parent / "solspace-cmd-XXXXXX").string();
+  std::vector<char> buf(templ.begin(), templ.end());
+  buf.push_back('\0');
+  if (!::mkdtemp(buf.data())) throw RuntimeError(fmt::format("cannot create a folder in {}: {}", parent.string(), std::strerror(errno)));
+  return fs::path(buf.data());
+}
+
+struct ProcessResult {
+  bool started = false;
+  bool timed_out = false;
+  int exit_status = -1;  // valid when exited normally
+  int signal = 0;
+  std::string spawn_error;
+};
+
+// Runs `sh -c command` in its own process group, with stdout and stderr
+// redirected to files, and kills the whole group on timeout.
+ProcessResult run_process(const std::string& command, const fs::path& cwd, const fs::path& log_out,
+                          const fs::path& log_err, const std::vector<std::string>& env_extra,
+                          std::chrono::milliseconds timeout) {
+  ProcessResult r;
+  posix_spawn_file_actions_t fa;
+  posix_spawnattr_t attr;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawnattr_init(&attr);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_setpgroup(&attr, 0);
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+
+  // The shell changes directory first, so the spawn itself needs no chdir.
+  const std::string full = fmt::format("cd {} && {}", shell_quote(cwd.string()), command);
+  std::vector<std::string> args = {"/bin/sh", "-c", full};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store;
+  for (char** e = environ; e && *e; ++e) env_store.emplace_back(*e);
+  for (const auto& e : env_extra) env_store.push_back(e);
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/bin/sh", &fa, &attr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) {
+    r.spawn_error = std::strerror(rc);
+    return r;
+  }
+  r.started = true;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto sleep = std::chrono::microseconds(200);
+  int status = 0;
+  for (;;) {
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) {
+      r.spawn_error = std::strerror(errno);
+      return r;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      ::kill(-pid, SIGKILL);
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      r.timed_out = true;
+      return r;
+    }
+    std::this_thread::sleep_for(sleep);
+    sleep = std::min(sleep * 2, std::chrono::microseconds(20000));
+  }
+  // Children the command left behind in its group must not outlive it.
+  ::kill(-pid, SIGKILL);
+  if (WIFEXITED(status)) r.exit_status = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  return r;
+}
+
+}  // namespace
+
+CommandModel::CommandModel(CommandSpec spec) {
+  std::string why;
+  if (!spec.IsValid(&why)) throw InputError("command model: " + why);
+  if (spec.scratch.empty()) spec.scratch = fs::temp_directory_path();
+  spec_ = std::make_shared<const CommandSpec>(std::move(spec));
+}
+
+bool CommandModel::run_batch(const Matrix& designs, Eigen::Index first, Eigen::Index count, EvaluationBatch& out,
+                             std::string& reason) const {
+  const auto& spec = *spec_;
+  const fs::path dir = make_batch_dir(spec.scratch);
+  struct Cleanup {
+    const fs::path& dir;
+    bool keep;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!keep) fs::remove_all(dir, ec);
+    }
+  } cleanup{dir, spec.keep_files};
+
+  const fs::path input = dir / "input.csv";
+  const fs::path output = dir / "output.csv";
+  std::vector<std::string> header = {"id"};
+  header.insert(header.end(), spec.variables.begin(), spec.variables.end());
+  CsvWriter w(header);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    w.field(static_cast<long long>(i));
+    for (Eigen::Index j = 0; j < designs.cols(); ++j) w.field(designs(first + i, j));
+    w.end_row();
+  }
+  write_file_atomically(input, w.str());
+
+  std::string cmd = replace_all(spec.command, "{input}", shell_quote(input.string()));
+  cmd = replace_all(cmd, "{output}", shell_quote(output.string()));
+  cmd = replace_all(cmd, "{dir}", shell_quote(dir.string()));
+  const auto pr = run_process(cmd, spec.working_directory.empty() ? fs::current_path() : spec.working_directory,
+                              dir / "stdout.log", dir / "stderr.log",
+                              {"SOLSPACE_INPUT=" + input.string(), "SOLSPACE_OUTPUT=" + output.string(),
+                               "SOLSPACE_DIR=" + dir.string()},
+                              spec.timeout);
+  const std::string err_tail = tail_of_file(dir / "stderr.log");
+  const std::string err_note = err_tail.empty() ? "" : fmt::format(" (stderr: {})", err_tail);
+  if (!pr.started) {
+    reason = fmt::format("command could not be started: {}", pr.spawn_error);
+    return false;
+  }
+  if (pr.timed_out) {
+    reason = fmt::format("command timed out after {} s", static_cast<double>(spec.timeout.count()) / 1000.0);
+    return false;
+  }
+  if (pr.signal) {
+    reason = fmt::format("command killed by signal {}{}", pr.signal, err_note);
+    return false;
+  }
+  if (pr.exit_status != 0) {
+    reason = fmt::format("command exited with status {}{}", pr.exit_status, err_note);
+    return false;
+  }
+
+  CsvTable t;
+  try {
+    t = read_csv_file(output.string());
+  } catch (const InputError& e) {
+    reason = fmt::format("unreadable output: {}", e.what());
+    return false;
+  }
+  const auto id_col = t.column("id");
+  if (!id_col) {
+    reason = "output.csv has no 'id' column";
+    return false;
+  }
+  std::vector<std::optional<std::size_t>> qcol(spec.qois.size());
+  for (std::size_t q = 0; q < spec.qois.size(); ++q) qcol[q] = t.column(spec.qois[q]);
+  const auto err_col = t.column("error");
+
+  std::vector<long long> row_of(static_cast<std::size_t>(count), -1);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    auto id = parse_double(t.rows[r][*id_col]);
+    if (!id || *id < 0 || *id >= static_cast<double>(count) || *id != std::floor(*id)) continue;
+    auto& slot = row_of[static_cast<std::size_t>(*id)];
+    if (slot < 0) slot = static_cast<long long>(r);
+  }
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const auto gi = static_cast<std::size_t>(first + i);
+    const long long r = row_of[static_cast<std::size_t>(i)];
+    if (r < 0) {
+      out.fail(gi, fmt::format("no result row for id {} in the command's output", i));
+      continue;
+    }
+    const auto& row = t.rows[static_cast<std::size_t>(r)];
+    if (err_col && !row[*err_col].empty()) {
+      out.fail(gi, fmt::format("command reported: {}", row[*err_col]));
+      continue;
+    }
+    for (std::size_t q = 0; q < spec.qois.size(); ++q) {
+      if (!qcol[q]) {
+        out.fail(gi, fmt::format("the command's output has no column '{}'", spec.qois[q]));
+        break;
+      }
+      const std::string& text = row[*qcol[q]];
+      auto v = parse_double(text);
+      if (!v) {
+        out.fail(gi, fmt::format("QoI '{}' is not a number: '{}'", spec.qois[q], text));
+        break;
+      }
+      if (!std::isfinite(*v)) {
+        out.fail(gi, fmt::format("QoI '{}' is {}", spec.qois[q], std::isnan(*v) ? "NaN" : "infinite"));
+        break;
+      }
+      out.values(first + i, static_cast<Eigen::Index>(q)) = *v;
+    }
+  }
+  return true;
+}
+
+void CommandModel::evaluate(const Matrix& designs, EvaluationBatch& out) const {
+  const Eigen::Index n = designs.rows();
+  const auto batch = static_cast<Eigen::Index>(spec_->batch_size);
+  for (Eigen::Index first = 0; first < n; first += batch) {
+    const Eigen::Index count = std::min(batch, n - first);
+    std::string reason;
+    if (run_batch(designs, first, count, out, reason)) continue;
+    if (count == 1) {
+      out.fail(static_cast<std::size_t>(first), reason);
+      continue;
+    }
+    // The process failed as a whole: run each design alone so only the culprits fail.
+    for (Eigen::Index i = first; i < first + count; ++i) {
+      std::string single;
+      if (!run_batch(designs, i, 1, out, single)) out.fail(static_cast<std::size_t>(i), single);
+    }
+  }
+}
+
+Model make_command_model(const ModelContext& ctx) {
+  TomlReader m(ctx.model_table, ctx.file, "[model]");
+  m.reject_unknown_keys({"type", "description", "command", "working_directory", "timeout", "batch_size", "keep_files",
+                         "scratch"});
+  CommandSpec spec;
+  spec.command = m.string("command");
+  const auto wd = m.string_or("working_directory", "");
+  spec.working_directory = wd.empty() ? ctx.base_dir : (fs::path(wd).is_absolute() ? fs::path(wd) : ctx.base_dir / wd);
+  spec.working_directory = fs::absolute(spec.working_directory);
+  const double timeout_s = m.number_or("timeout", 60.0);
+  if (!(timeout_s > 0)) m.fail("timeout", "must be a positive number of seconds");
+  spec.timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000.0));
+  const auto bs = m.integer_or("batch_size", 1);
+  if (bs < 1) m.fail("batch_size", "must be at least 1");
+  spec.batch_size = static_cast<std::size_t>(bs);
+  spec.keep_files = m.boolean_or("keep_files", false);
+  if (auto s = m.optional_string("scratch")) spec.scratch = fs::absolute(ctx.base_dir / *s);
+  for (const auto& v : ctx.problem.variables) spec.variables.push_back(v.name);
+  if (!ctx.qoi_tables || ctx.qoi_tables->empty())
+    throw InputError(fmt::format("{}: the command model needs [[qoi]] entries naming the output columns", ctx.file));
+  std::size_t index = 0;
+  for (const auto& node : *ctx.qoi_tables) {
+    TomlReader q(*node.as_table(), ctx.file, fmt::format("[[qoi]] #{}", ++index));
+    spec.qois.push_back(q.string("name"));
+  }
+  return Model(CommandModel(std::move(spec)));
+}
+
+}  // namespace solspace

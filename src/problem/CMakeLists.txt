@@ -1,0 +1,5 @@
+# The problem loader sits above every model module, because it knows every
+# built-in model type.
+solspace_module(problem
+  SOURCES load.cpp builtin_models.cpp
+  DEPS solspace::core solspace::models)

@@ -1,0 +1,20 @@
+// Every built-in model type, registered once. A new model type is one
+// factory function and one line here.
+#include <mutex>
+
+#include "solspace/models/command.hpp"
+#include "solspace/models/expression.hpp"
+#include "solspace/models/registry.hpp"
+#include "solspace/problem/load.hpp"
+
+namespace solspace {
+
+void register_builtin_models() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    register_model_type({"expression", "one muparser formula per QoI", make_expression_model, {"expression"}});
+    register_model_type({"command", "an external program behind a CSV file protocol", make_command_model, {}});
+  });
+}
+
+}  // namespace solspace

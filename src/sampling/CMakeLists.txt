@@ -1,0 +1,4 @@
+solspace_module(sampling
+  SOURCES sampling.cpp
+  DEPS solspace::core
+  PRIVATE_DEPS Boost::headers)

@@ -1,0 +1,3 @@
+solspace_test(core_tests
+  SOURCES box_test.cpp requirement_test.cpp csv_test.cpp files_test.cpp toml_reader_test.cpp
+  DEPS solspace::core solspace_test_support)

@@ -1,0 +1,121 @@
+#include <gtest/gtest.h>
+
+#include "solspace/core/error.hpp"
+#include "solspace/models/evaluator.hpp"
+#include "solspace/problem/load.hpp"
+
+using namespace solspace;
+
+namespace {
+const char* kBase = R"(
+[problem]
+name = "t"
+[model]
+type = "expression"
+[constants]
+a = 2.0
+b = "3*a"
+[[variable]]
+name = "x"
+lower = 0
+upper = 1
+reference = 0.5
+[[variable]]
+name = "y"
+unit = "m"
+lower = -1
+upper = 1
+[[qoi]]
+name = "f"
+expression = "b*x + y"
+[[requirement]]
+qoi = "f"
+max = "a + 1"
+[[requirement]]
+id = "f-low"
+qoi = "f"
+min = -0.5
+[design.zz-first]
+x = 0.1
+[design.aa-second]
+y = 0.2
+[box.small]
+x = [0.2, 0.4]
+)";
+
+std::string load_error(const std::string& text) {
+  try {
+    load_problem_from_string(text, "test.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(LoadProblem, ReadsEverySection) {
+  const auto lp = load_problem_from_string(kBase, "test.toml");
+  const Problem& p = lp.problem;
+  ASSERT_EQ(p.variables.size(), 2U);
+  EXPECT_EQ(p.variables[1].unit, "m");
+  EXPECT_DOUBLE_EQ(p.variables[1].reference, 0.0);  // midpoint default, with a warning
+  EXPECT_FALSE(lp.warnings.empty());
+  ASSERT_EQ(p.constants.size(), 2U);
+  EXPECT_DOUBLE_EQ(p.constants[1].second, 6.0);
+  ASSERT_EQ(p.requirements.size(), 2U);
+  EXPECT_DOUBLE_EQ(*p.requirements[0].max, 3.0);
+  EXPECT_DOUBLE_EQ(p.requirements[0].scale, 3.0);
+  EXPECT_EQ(p.requirements[1].id, "f-low");
+  // The implicit reference comes first, then the named designs in file order.
+  ASSERT_EQ(p.designs.size(), 3U);
+  EXPECT_EQ(p.designs[0].name, "reference");
+  EXPECT_EQ(p.designs[1].name, "zz-first");
+  EXPECT_EQ(p.designs[2].name, "aa-second");
+  EXPECT_DOUBLE_EQ(p.designs[1].values[0], 0.1);
+  EXPECT_DOUBLE_EQ(p.designs[1].values[1], 0.0);
+  ASSERT_EQ(p.boxes.size(), 1U);
+  EXPECT_DOUBLE_EQ(p.boxes[0].box.lower(0), 0.2);
+  EXPECT_DOUBLE_EQ(p.boxes[0].box.upper(1), 1.0);  // unspecified: the whole range
+  Evaluator ev(lp.model);
+  const auto r = ev.evaluate_one(std::vector<double>{0.5, 0.25});
+  EXPECT_DOUBLE_EQ(r.values(0, 0), 3.25);
+}
+
+TEST(LoadProblem, CrashExampleMatchesHandCalculation) {
+  const auto lp = load_problem(std::string(SOLSPACE_SOURCE_DIR) + "/examples/crash2d/problem.toml");
+  const Problem& p = lp.problem;
+  EXPECT_DOUBLE_EQ(*p.requirements[1].max, 32 * 9.81);
+  EXPECT_DOUBLE_EQ(p.requirements[0].scale, 0.5 * 2000 * 15.6 * 15.6);
+}
+
+TEST(LoadProblem, ErrorsNameTheFileLineAndField) {
+  std::string s = kBase;
+  // Each mutation and a fragment its message must contain.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"[problem\nname = 1", {"test.toml:", "TOML syntax error"}},
+      {std::string(kBase) + "[design.bad]\nz = 1\n", {"[design.bad].z", "unknown variable 'z'"}},
+      {std::string(kBase) + "[[variable]]\nname = \"w\"\nlower = 2\nupper = 2\n", {"'w'", "lower (2) must be less than upper (2)"}},
+      {std::string(kBase) + "[[variable]]\nname = \"w\"\nlower = 0\nupper = 2\nreference = 3\n", {"'w'", "reference 3 is outside"}},
+      {std::string(kBase) + "[[requirement]]\nqoi = \"g\"\nmax = 1\n", {"requirement", "unknown QoI 'g'"}},
+      {std::string(kBase) + "[[qoi]]\nname = \"h\"\nexpression = \"x +* y\"\n", {"[[qoi]] 'h'", "syntax error", "position"}},
+      {std::string(kBase) + "[[variable]]\nname = \"x\"\nlower = 0\nupper = 2\n", {"duplicate name 'x'"}},
+      {std::string(kBase) + "[[variable]]\nname = \"a\"\nlower = 0\nupper = 2\n", {"duplicate name 'a'", "constant"}},
+      {std::string(kBase) + "[extra]\nq = 1\n", {"unknown key 'extra'"}},
+      {std::string(kBase) + "[[requirement]]\nqoi = \"f\"\nmaxx = 1\n", {"unknown key 'maxx'", "did you mean 'max'"}},
+      {std::string(kBase) + "[box.wide]\nx = [0.5, 0.2]\n", {"[box.wide].x", "must not exceed"}},
+  };
+  for (const auto& [text, fragments] : cases) {
+    const std::string m = load_error(text);
+    ASSERT_FALSE(m.empty()) << "no error for:\n" << text;
+    for (const auto& f : fragments) EXPECT_NE(m.find(f), std::string::npos) << "message: " << m << "\nexpected: " << f;
+  }
+}
+
+TEST(LoadProblem, ErrorLineNumbersPointAtTheField) {
+  const std::string text = std::string(kBase) + "[[variable]]\nname = \"w\"\nlower = 0\nupper = 2\nreference = 3\n";
+  const std::string m = load_error(text);
+  // kBase has 31 lines; `reference = 3` is the 5th line after it.
+  int lines = 0;
+  for (char c : std::string(kBase)) lines += c == '\n';
+  EXPECT_NE(m.find("test.toml:" + std::to_string(lines + 5) + ":"), std::string::npos) << m;
+}

@@ -1,0 +1,3 @@
+solspace_test(sampling_tests
+  SOURCES sampling_test.cpp
+  DEPS solspace::sampling)
