@@ -140,7 +140,7 @@ int run_response(const HavArgs& args) {
     const double f = std::pow(10.0, static_cast<double>(n) / args.per_decade);
     const double m = vib::wh_magnitude(f);
     json row = {{"frequency_hz", f}, {"magnitude", m}, {"db", 20.0 * std::log10(m)}};
-    text += fmt::format("{:>10.4g} {:>10.4g} {:>8.2f}", f, m, 20.0 * std::log10(m));
+    text += fmt::format("{:>10.6g} {:>10.4g} {:>8.2f}", f, m, 20.0 * std::log10(m));
     if (filter) {
       if (f < 0.5 * *args.response_rate) {
         const double d = std::abs(filter->response(f));
@@ -149,7 +149,7 @@ int run_response(const HavArgs& args) {
         row["digital_magnitude"] = d;
         row["error_percent"] = e;
         row["in_accurate_band"] = in_band;
-        text += fmt::format(" {:>10.4g} {:>+9.3f}{}", d, e, in_band ? "" : "  (outside the accurate band)");
+        text += fmt::format(" {:>10.4g} {:>+9.4f}{}", d, e, in_band ? "" : "  (outside the accurate band)");
       } else {
         row["digital_magnitude"] = nullptr;
         row["error_percent"] = nullptr;
@@ -246,7 +246,7 @@ int run_signal(const HavArgs& args) {
     cols += fmt::format("{}{} as {}", i ? ", " : "", signals.names[i], vib::axis_name(s.axes[i].axis));
   text += fmt::format("columns     time {}; {}\n", time_column, cols);
   text += fmt::format("file times  t = {:.6g} s to {:.6g} s analysed\n", window_start, window_end);
-  text += s.Summary();
+  text += s.Summary(false);
   if (args.exposure_hours)
     text += fmt::format("A(8)        {:.3g} m/s^2 for {:g} h a day\n", a8, exposure_h);
   else
@@ -255,6 +255,7 @@ int run_signal(const HavArgs& args) {
   text += fmt::format("EU 2002/44/EC: the action value {:g} m/s^2 is reached after {} a day, the limit value {:g} m/s^2 "
                       "after {}\n",
                       vib::kExposureActionValue, hours(to_action), vib::kExposureLimitValue, hours(to_limit));
+  for (const auto& w : s.warnings) text += "warning: " + w + "\n";
   std::fputs(text.c_str(), stdout);
   return 0;
 }

@@ -87,7 +87,7 @@ std::optional<double> HavSummary::a_hw(Axis axis) const {
   return std::nullopt;
 }
 
-std::string HavSummary::Summary() const {
+std::string HavSummary::Summary(bool with_warnings) const {
   std::string s;
   const double record_s = record_samples > 0 ? static_cast<double>(record_samples - 1) / sample_rate_hz : 0.0;
   s += fmt::format("record      {} samples at {:.6g} Hz ({:.6g} s)\n", record_samples, sample_rate_hz, record_s);
@@ -98,7 +98,8 @@ std::string HavSummary::Summary() const {
   s += fmt::format("Wh band     {}\n", band.describe());
   for (const auto& a : axes) s += fmt::format("a_hw,{}      {:.4g} m/s^2\n", axis_name(a.axis), a.a_hw);
   s += fmt::format("a_hv        {:.4g} m/s^2 over {} ax{}\n", a_hv, axes.size(), axes.size() == 1 ? "is" : "es");
-  for (const auto& w : warnings) s += "warning: " + w + "\n";
+  if (with_warnings)
+    for (const auto& w : warnings) s += "warning: " + w + "\n";
   return s;
 }
 

@@ -1,6 +1,8 @@
 #include "solspace/vibration/signal_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -25,16 +27,31 @@ double uniform_time_step(std::span<const double> t, const std::string& source, s
       throw InputError(fmt::format("{}: time {} s does not increase (the row before has {} s); the time column must "
                                    "increase by a constant step",
                                    where(source, lines, i), t[i], t[i - 1]));
-  const double step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  const double allowed = kTimeStepTolerance * step;
+  // Each step against the typical (median) step, which a dropped sample or a
+  // jump does not move, so the message points at the row where it happens ...
+  std::vector<double> steps(t.size() - 1);
+  for (std::size_t i = 1; i < t.size(); ++i) steps[i - 1] = t[i] - t[i - 1];
+  auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  const double typical = *middle;
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double dt = t[i] - t[i - 1];
-    const double expected = t.front() + static_cast<double>(i) * step;
-    if (std::abs(dt - step) > allowed || std::abs(t[i] - expected) > allowed)
+    if (std::abs(dt - typical) > kTimeStepTolerance * typical)
       throw InputError(fmt::format(
-          "{}: uneven time steps: time {} s after {} s is a step of {:.6g} s, but the samples must be evenly spaced "
-          "(mean step {:.6g} s puts this row at {:.6g} s); resample the signal to a constant step",
-          where(source, lines, i), t[i], t[i - 1], dt, step, expected));
+          "{}: uneven time steps: from {} s to {} s is a step of {:.6g} s, but the typical step is {:.6g} s; the "
+          "samples must be evenly spaced (resample the signal to a constant step)",
+          where(source, lines, i), t[i - 1], t[i], dt, typical));
+  }
+  // ... and every time against the even grid of the mean step, which catches
+  // a slow drift of the step.
+  const double step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double expected = t.front() + static_cast<double>(i) * step;
+    if (std::abs(t[i] - expected) > kTimeStepTolerance * step)
+      throw InputError(fmt::format(
+          "{}: uneven time steps: time {} s is {:.3g} steps away from the even grid of the mean step {:.6g} s (the "
+          "step drifts); the samples must be evenly spaced (resample the signal to a constant step)",
+          where(source, lines, i), t[i], std::abs(t[i] - expected) / step, step));
   }
   return step;
 }

@@ -48,12 +48,16 @@ TEST(SignalCsv, RejectsEachBadInput) {
   EXPECT_NE(error_of("t,ax\n0,1\n0.001,2\n0.0005,3\n").find("sig.csv:4: time 0.0005 s does not increase"),
             std::string::npos);
   EXPECT_NE(error_of("t,ax\n0,1\n0.001,2\n0.001,3\n").find("does not increase"), std::string::npos);
-  EXPECT_NE(error_of("t,ax\n0,1\n0.001,2\n0.003,3\n0.004,4\n0.005,5\n").find("uneven time steps"), std::string::npos);
+  // A dropped sample: the message points at the row after the gap.
+  EXPECT_NE(error_of("t,ax\n0,1\n0.001,2\n0.003,3\n0.004,4\n0.005,5\n")
+                .find("sig.csv:4: uneven time steps: from 0.001 s to 0.003 s is a step of 0.002 s"),
+            std::string::npos);
   // A slow drift of the step, each step within tolerance of the next.
   std::string drift = "t,ax\n";
   double t = 0.0;
   for (int i = 0; i < 400; ++i, t += 0.001 * (1.0 + 0.0005 * i)) drift += fmt::format("{},0\n", t);
   EXPECT_NE(error_of(drift).find("uneven time steps"), std::string::npos);
+  EXPECT_NE(error_of(drift).find("the step drifts"), std::string::npos);
   EXPECT_NE(error_of("t,ax\n0,1\n0.001,nan\n0.002,3\n").find("sig.csv:3: column 'ax': nan is not a valid sample"),
             std::string::npos);
   EXPECT_NE(error_of("t,ax\n0,1\n0.001,inf\n").find("not a valid sample"), std::string::npos);

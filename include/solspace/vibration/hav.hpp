@@ -65,7 +65,7 @@ struct HavSummary {
 
   std::optional<double> a_hw(Axis axis) const;
   double discarded_s() const { return window_start_s; }
-  std::string Summary() const;  // a few lines for people
+  std::string Summary(bool with_warnings = true) const;  // a few lines for people
 };
 
 // The analysis at one sampling rate: the filter and its accurate band are

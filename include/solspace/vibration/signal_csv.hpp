@@ -24,9 +24,10 @@ struct SampledSignals {
   std::size_t samples() const { return values.empty() ? 0 : values.front().size(); }
 };
 
-// A time step may differ from the mean step, and a time from the even grid
-// through the first row, by this fraction of a step: room for times written
-// with few digits, none for a dropped sample or a variable-step solver.
+// A time step may differ from the typical (median) step, and a time from the
+// even grid of the mean step through the first row, by this fraction of a
+// step: room for times written with few digits, none for a dropped sample or
+// a variable-step solver.
 inline constexpr double kTimeStepTolerance = 0.1;
 
 // Reads `time_column` and `columns` (at least one) from a parsed table.

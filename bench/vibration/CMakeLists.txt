@@ -1,0 +1,3 @@
+solspace_bench(bench_vibration
+  SOURCES bench_wh.cpp
+  DEPS solspace::vibration)
