@@ -1,62 +1,41 @@
 // `solspace hav`, run as a user would: exit codes, messages and the JSON.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "solspace/core/files.hpp"
+#include "cli.hpp"
 #include "solspace/vibration/hav.hpp"
+#include "temp_dir.hpp"
 
 namespace solspace::vibration {
 namespace {
 
-namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
-
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
 
 class HavCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("solspace-hav-{}-{}", ::getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& name, const std::string& content) { return dir_.write(name, content).string(); }
 
-  std::string file(const std::string& name, const std::string& content) {
-    const auto path = dir_ / name;
-    std::ofstream(path, std::ios::binary) << content;
-    return path.string();
-  }
-
-  CliRun run(const std::string& args) {
-    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd =
-        fmt::format("{}/bin/solspace hav {} >{} 2>{}", SOLSPACE_BINARY_DIR, args, out.string(), err.string());
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};
+  static test::CliResult run(std::vector<std::string> args) {
+    args.insert(args.begin(), "hav");
+    return test::run_cli(args);
   }
 
   // Bad input: exit 2 and a message containing `expected`.
-  void expect_input_error(const std::string& args, const std::string& expected) {
-    const CliRun r = run(args);
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+  static void expect_input_error(const std::vector<std::string>& args, const std::string& expected) {
+    const auto r = run(args);
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    EXPECT_EQ(r.exit_code, 2) << joined << "\n" << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << "expected '" << expected << "' in:\n" << r.err;
   }
 
-  fs::path dir_;
+  test::TempDir dir_;
 };
 
 // t, ax, az: tones of known weighted RMS, with times written to 9 digits.
@@ -74,7 +53,7 @@ std::string tone_csv(double fs, double seconds, const std::string& header = "t,a
 TEST_F(HavCli, JsonMatchesTheLibrary) {
   const double fs = 5000.0;
   const std::string path = file("tone.csv", tone_csv(fs, 3.0));
-  const CliRun r = run(path + " --json --exposure-hours 2.5");
+  const auto r = run({path, "--json", "--exposure-hours", "2.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"a_hw", "a_hv", "sample_rate_hz", "duration_s", "a8", "time_to_action_value_h",
@@ -107,7 +86,7 @@ TEST_F(HavCli, JsonMatchesTheLibrary) {
 
 TEST_F(HavCli, ColumnsWindowAndText) {
   const std::string path = file("sig.csv", tone_csv(5000.0, 2.0, "time,acc1,acc2"));
-  const CliRun r = run(path + " --columns time,acc1 --window 0.5:1.5 --json");
+  const auto r = run({path, "--columns", "time,acc1", "--window", "0.5:1.5", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["a8"].is_null());
@@ -118,7 +97,7 @@ TEST_F(HavCli, ColumnsWindowAndText) {
   EXPECT_NEAR(j["duration_s"].get<double>(), 5001.0 / 5000.0, 1e-9);
   EXPECT_NEAR(j["a_hv"].get<double>(), j["a_hw"]["x"].get<double>(), 1e-12);
 
-  const CliRun text = run(path + " --columns time,acc1,acc2");
+  const auto text = run({path, "--columns", "time,acc1,acc2"});
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("a_hv"), std::string::npos);
   EXPECT_NE(text.out.find("acc2 as y"), std::string::npos);
@@ -126,18 +105,18 @@ TEST_F(HavCli, ColumnsWindowAndText) {
 }
 
 TEST_F(HavCli, SaysWhereTheWeightingIsNotAccurate) {
-  const CliRun r = run(file("slow.csv", tone_csv(1000.0, 3.0)) + " --json");
+  const auto r = run({file("slow.csv", tone_csv(1000.0, 3.0)), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_NE(j["warnings"][0].get<std::string>().find("accurate to 1 % only"), std::string::npos);
   EXPECT_LT(j["accurate_band_hz"][1].get<double>(), 1250.0);
-  const CliRun text = run(file("slow2.csv", tone_csv(1000.0, 3.0)));
+  const auto text = run({file("slow2.csv", tone_csv(1000.0, 3.0))});
   EXPECT_NE(text.out.find("warning: at 1000 Hz sampling"), std::string::npos) << text.out;
 }
 
 TEST_F(HavCli, ResponseTable) {
-  const CliRun r = run("--response --json");
+  const auto r = run({"--response", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["rows"].size(), 34u);  // 10^(n/10) Hz, n = 0 .. 33: 1 Hz to 1995 Hz
@@ -148,11 +127,11 @@ TEST_F(HavCli, ResponseTable) {
     EXPECT_NEAR(row["magnitude"].get<double>(), wh_magnitude(f), 1e-12);
     EXPECT_NEAR(row["db"].get<double>(), 20.0 * std::log10(wh_magnitude(f)), 1e-9);
   }
-  const CliRun text = run("--response");
+  const auto text = run({"--response"});
   ASSERT_EQ(text.exit_code, 0);
   EXPECT_NE(text.out.find("1995"), std::string::npos);
 
-  const CliRun digital = run("--response --sample-rate 500 --json");
+  const auto digital = run({"--response", "--sample-rate", "500", "--json"});
   ASSERT_EQ(digital.exit_code, 0) << digital.err;
   const auto d = nlohmann::json::parse(digital.out);
   EXPECT_TRUE(d["rows"][33]["digital_magnitude"].is_null());  // above Nyquist
@@ -162,27 +141,27 @@ TEST_F(HavCli, ResponseTable) {
 }
 
 TEST_F(HavCli, EachBadInputExitsWithTwoAndSaysWhatIsWrong) {
-  expect_input_error(file("empty.csv", ""), "the file is empty");
-  expect_input_error(file("header.csv", "t,ax\n"), "no data rows");
-  expect_input_error(file("one.csv", "t,ax\n0,1\n"), "1 sample; at least 2 rows are needed");
-  expect_input_error(file("uneven.csv", "t,ax\n0,1\n0.001,2\n0.003,3\n0.004,4\n0.005,5\n"), "uneven time steps");
-  expect_input_error(file("decreasing.csv", "t,ax\n0,1\n0.001,2\n0.0005,3\n"), "decreasing.csv:4: time 0.0005 s does not increase");
-  expect_input_error(file("nan.csv", "t,ax\n0,1\n0.001,nan\n0.002,3\n"), "nan.csv:3: column 'ax': nan is not a valid sample");
-  expect_input_error(file("nocol.csv", "t,bx\n0,1\n0.001,2\n"), "missing column: expected any of the acceleration columns ax, ay, az");
-  expect_input_error(file("notime.csv", "time,ax\n0,1\n0.001,2\n"), "missing column 't'");
+  expect_input_error({file("empty.csv", "")}, "the file is empty");
+  expect_input_error({file("header.csv", "t,ax\n")}, "no data rows");
+  expect_input_error({file("one.csv", "t,ax\n0,1\n")}, "1 sample; at least 2 rows are needed");
+  expect_input_error({file("uneven.csv", "t,ax\n0,1\n0.001,2\n0.003,3\n0.004,4\n0.005,5\n")}, "uneven time steps");
+  expect_input_error({file("decreasing.csv", "t,ax\n0,1\n0.001,2\n0.0005,3\n")}, "decreasing.csv:4: time 0.0005 s does not increase");
+  expect_input_error({file("nan.csv", "t,ax\n0,1\n0.001,nan\n0.002,3\n")}, "nan.csv:3: column 'ax': nan is not a valid sample");
+  expect_input_error({file("nocol.csv", "t,bx\n0,1\n0.001,2\n")}, "missing column: expected any of the acceleration columns ax, ay, az");
+  expect_input_error({file("notime.csv", "time,ax\n0,1\n0.001,2\n")}, "missing column 't'");
   const std::string good = file("good.csv", tone_csv(5000.0, 1.0));
-  expect_input_error(good + " --columns t,ax,aq", "missing column 'aq'");
+  expect_input_error({good, "--columns", "t,ax,aq"}, "missing column 'aq'");
   // 200 Hz sampling: the weighting is not accurate even to 100 Hz.
-  expect_input_error(file("slow.csv", tone_csv(200.0, 5.0)), "sampling rate 200 Hz is too low for the Wh band");
+  expect_input_error({file("slow.csv", tone_csv(200.0, 5.0))}, "sampling rate 200 Hz is too low for the Wh band");
   // Options.
-  expect_input_error(good + " --window 2:3", "--window starts at 2 s, after the last sample");
-  expect_input_error(good + " --window abc", "--window 'abc': expected START:END");
-  expect_input_error(good + " --exposure-hours -1", "--exposure-hours -1");
-  expect_input_error(good + " --response", "either a SIGNAL file or --response");
-  expect_input_error("", "give a SIGNAL file");
-  expect_input_error(file("short.csv", tone_csv(5000.0, 0.2)), "not longer than the 0.246 s the Wh filter needs to settle");
-  expect_input_error("--response --sample-rate 20", "must be at least 100 Hz");
-  expect_input_error(good + " --sample-rate 500", "--sample-rate applies only to --response");
+  expect_input_error({good, "--window", "2:3"}, "--window starts at 2 s, after the last sample");
+  expect_input_error({good, "--window", "abc"}, "--window 'abc': expected START:END");
+  expect_input_error({good, "--exposure-hours=-1"}, "--exposure-hours -1");
+  expect_input_error({good, "--response"}, "either a SIGNAL file or --response");
+  expect_input_error({}, "give a SIGNAL file");
+  expect_input_error({file("short.csv", tone_csv(5000.0, 0.2))}, "not longer than the 0.246 s the Wh filter needs to settle");
+  expect_input_error({"--response", "--sample-rate", "20"}, "must be at least 100 Hz");
+  expect_input_error({good, "--sample-rate", "500"}, "--sample-rate applies only to --response");
 }
 
 }  // namespace
