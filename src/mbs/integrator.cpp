@@ -103,6 +103,7 @@ struct Integrator::Impl {
 
   double approach_bound(const std::vector<Gap>& gaps) const {
     double limit = std::numeric_limits<double>::infinity();
+    if (!options.approach_bound) return limit;
     for (const Gap& g : gaps)
       if (g.gap > 0.0 && g.rate < 0.0) limit = std::min(limit, std::max(g.gap / -g.rate, options.contact_step));
     return limit;
@@ -146,7 +147,7 @@ const IntegratorStatistics& Integrator::statistics() const { return impl_->stats
 const IntegratorOptions& Integrator::options() const { return impl_->options; }
 const System& Integrator::system() const { return impl_->system; }
 
-IntegrationResult Integrator::start(const State& state) {
+IntegrationResult Integrator::start(const State& state, bool keep_step_size) {
   Impl& s = *impl_;
   if (static_cast<int>(state.y.size()) != s.system.state_size())
     throw std::invalid_argument(fmt::format("Integrator::start: state has {} entries, the system needs {}",
@@ -163,7 +164,7 @@ IntegrationResult Integrator::start(const State& state) {
     return {IntegrationStatus::non_finite, fmt::format("the equations of motion are not finite at t = {} s", state.time)};
   s.read_gaps(s.gaps_old);
   s.approach_limit = s.approach_bound(s.gaps_old);
-  s.dt = s.options.initial_step;
+  if (!keep_step_size || !(s.dt > 0.0)) s.dt = s.options.initial_step;
   return {};
 }
 
@@ -207,12 +208,10 @@ IntegrationResult Integrator::advance_to(double t_end, FunctionRef<bool(double, 
     if (!finite)
       return {IntegrationStatus::non_finite, fmt::format("the state became non-finite at t = {:.6f} s", t)};
     s.read_gaps(s.gaps_new);
-    if (s.passed_over_contact(t, t_try)) {
+    // Steps down to contact_step are refined; a graze shorter than that is let through.
+    if (h > s.options.contact_step && s.passed_over_contact(t, t_try)) {
       ++s.stats.contact_rejections;
-      s.dt = 0.25 * h;
-      if (s.dt < s.options.min_step)
-        return {IntegrationStatus::step_size_underflow,
-                fmt::format("step size fell below {:g} s at t = {:.6f} s (contact)", s.options.min_step, t)};
+      s.dt = std::max(0.25 * h, s.options.contact_step);
       continue;
     }
     ++s.stats.accepted_steps;
@@ -231,6 +230,9 @@ IntegrationResult Integrator::advance_to(double t_end, FunctionRef<bool(double, 
   }
   return {};
 }
+
+std::span<const double> Integrator::step_end() const { return impl_->x_new; }
+const Kinematics& Integrator::step_end_kinematics() const { return impl_->ws.kinematics; }
 
 void Integrator::interpolate(double t, std::span<double> y) const {
   const Impl& s = *impl_;

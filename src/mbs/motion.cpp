@@ -11,6 +11,7 @@ void ConstantRotation::evaluate(double t, RelativeMotion& out) const {
   out.angle = angle0_ + rate_ * t;
   out.angular_velocity = rate_;
   out.angular_acceleration = 0.0;
+  out.rotation = Rotation(out.angle);
 }
 
 void HarmonicTranslation::evaluate(double t, RelativeMotion& out) const {
@@ -22,6 +23,7 @@ void HarmonicTranslation::evaluate(double t, RelativeMotion& out) const {
   out.angle = 0.0;
   out.angular_velocity = 0.0;
   out.angular_acceleration = 0.0;
+  out.rotation = Rotation();
 }
 
 }  // namespace solspace::mbs

@@ -1,9 +1,9 @@
 #include "solspace/mbs/system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
 #include <fmt/format.h>
 
 namespace solspace::mbs {
@@ -71,6 +71,12 @@ int System::add_body(Body body, Joint joint) {
   const int dofs = coordinate_count(joint.type);
   if (coordinates_ + dofs > kMaxCoordinates)
     throw std::invalid_argument(fmt::format("mbs: more than {} coordinates", kMaxCoordinates));
+  std::vector<int> deps;
+  if (joint.parent != kGround) deps = depends_[static_cast<std::size_t>(joint.parent)];
+  for (int k = 0; k < dofs; ++k) deps.push_back(coordinates_ + k);
+  depends_.push_back(std::move(deps));
+  joint_rotation_.emplace_back(joint.parent_angle);
+  child_inverse_.emplace_back(-joint.child_angle);
   offsets_.push_back(coordinates_);
   coordinates_ += dofs;
   bodies_.push_back(std::move(body));
@@ -125,6 +131,7 @@ Workspace System::make_workspace() const {
   ws.forces.kinematics_ = &ws.kinematics;
   ws.forces.wrench_.assign(bodies_.size(), Eigen::Vector3d::Zero());
   ws.mass.setZero(coordinates_, coordinates_);
+  ws.factor.setZero(coordinates_, coordinates_);
   ws.generalized_force.setZero(coordinates_);
   ws.acceleration.setZero(coordinates_);
   ws.motions.resize(bodies_.size());
@@ -144,18 +151,21 @@ void System::joint_motion(int body, double t, std::span<const double> q, std::sp
       m.velocity = {u[k], u[k + 1]};
       m.angle = q[k + 2];
       m.angular_velocity = u[k + 2];
+      m.rotation = Rotation(m.angle);
       break;
     case JointType::revolute:
       m.position.setZero();
       m.velocity.setZero();
       m.angle = q[k];
       m.angular_velocity = u[k];
+      m.rotation = Rotation(m.angle);
       break;
     case JointType::prismatic:
       m.position = {q[k], 0.0};
       m.velocity = {u[k], 0.0};
       m.angle = 0.0;
       m.angular_velocity = 0.0;
+      m.rotation = Rotation();
       break;
     case JointType::prescribed:
       j.motion->evaluate(t, m);
@@ -181,7 +191,7 @@ void System::compute_kinematics(double t, std::span<const double> y, Workspace& 
   kin.frozen_ = frozen_drives;
   static const BodyState ground = [] {
     BodyState g;
-    g.jacobian.setZero(3, 0);
+    g.jacobian.setZero(3, kMaxCoordinates);
     return g;
   }();
 
@@ -190,66 +200,85 @@ void System::compute_kinematics(double t, std::span<const double> y, Workspace& 
     const Joint& j = joints_[ui];
     RelativeMotion& m = ws.motions[ui];
     joint_motion(i, t, q, u, frozen_drives, m);
-    const bool on_ground = j.parent == kGround;
-    const BodyState& p = on_ground ? ground : kin.bodies_[static_cast<std::size_t>(j.parent)];
+    const BodyState& p = j.parent == kGround ? ground : kin.bodies_[static_cast<std::size_t>(j.parent)];
     BodyState& b = kin.bodies_[ui];
 
-    const Rotation joint_rot(j.parent_angle);
-    const Rotation rpj = p.rotation * joint_rot;  // joint frame -> global
-    const Vec2 rho = p.rotation * (j.parent_point + joint_rot * m.position);  // parent origin -> child joint point
+    // Scalar arithmetic on purpose: building small Eigen vectors from
+    // scalars here stalls on store forwarding, and this loop is the hot path.
+    const Rotation rpj = p.rotation * joint_rotation_[ui];  // joint frame -> global
+    const Rotation& jr = joint_rotation_[ui];
+    const double lx = j.parent_point.x() + jr.c * m.position.x() - jr.s * m.position.y();
+    const double lz = j.parent_point.y() + jr.s * m.position.x() + jr.c * m.position.y();
+    const double rho_x = p.rotation.c * lx - p.rotation.s * lz;  // parent origin -> joint point
+    const double rho_z = p.rotation.s * lx + p.rotation.c * lz;
     b.angle = p.angle + j.parent_angle + m.angle - j.child_angle;
-    b.rotation = Rotation(b.angle);
-    const Vec2 sigma = b.rotation * j.child_point;  // child origin -> child joint point
-    b.position = p.position + rho - sigma;
+    b.rotation = rpj * m.rotation * child_inverse_[ui];
+    const double cx = j.child_point.x(), cz = j.child_point.y();
+    const double sig_x = b.rotation.c * cx - b.rotation.s * cz;  // child origin -> its joint point
+    const double sig_z = b.rotation.s * cx + b.rotation.c * cz;
+    b.position = Vec2(p.position.x() + rho_x - sig_x, p.position.y() + rho_z - sig_z);
 
-    const Vec2 rel_velocity = rpj * m.velocity;
-    b.angular_velocity = p.angular_velocity + m.angular_velocity;
-    b.velocity = p.velocity + p.angular_velocity * perp(rho) + rel_velocity - b.angular_velocity * perp(sigma);
+    const double rv_x = rpj.c * m.velocity.x() - rpj.s * m.velocity.y();
+    const double rv_z = rpj.s * m.velocity.x() + rpj.c * m.velocity.y();
+    const double wp = p.angular_velocity;
+    const double wc = wp + m.angular_velocity;
+    b.angular_velocity = wc;
+    b.velocity = Vec2(p.velocity.x() - wp * rho_z + rv_x + wc * sig_z, p.velocity.y() + wp * rho_x + rv_z - wc * sig_x);
 
-    // Jacobian: the parent's, carried over the lever rho, plus the joint's own columns.
-    if (on_ground) {
-      b.jacobian.setZero(3, n);
-    } else {
-      const Vec2 pr = perp(rho);
-      b.jacobian.row(0) = p.jacobian.row(0) + pr.x() * p.jacobian.row(2);
-      b.jacobian.row(1) = p.jacobian.row(1) + pr.y() * p.jacobian.row(2);
-      b.jacobian.row(2) = p.jacobian.row(2);
+    // Jacobian over the coordinates the body depends on (the others stay zero):
+    // the parent's, carried over the lever rho, plus the joint's own columns,
+    // minus the child's rotation carrying its joint point.
+    double* jb = b.jacobian.data();  // column-major, 3 rows
+    const double* jp = p.jacobian.data();
+    const double pr_x = -rho_z, pr_z = rho_x;  // perp(rho)
+    const int k0 = offsets_[ui];
+    const int dofs = coordinate_count(j.type);
+    const std::vector<int>& deps = depends_[ui];
+    const std::size_t inherited = deps.size() - static_cast<std::size_t>(dofs);
+    for (std::size_t d = 0; d < inherited; ++d) {
+      const int c = deps[d];
+      const double* src = jp + 3 * c;
+      double* dst = jb + 3 * c;
+      dst[0] = src[0] + pr_x * src[2];
+      dst[1] = src[1] + pr_z * src[2];
+      dst[2] = src[2];
     }
-    const int k = offsets_[ui];
     switch (j.type) {
       case JointType::free: {
-        const Vec2 ex = rpj * Vec2(1.0, 0.0);
-        const Vec2 ez = rpj * Vec2(0.0, 1.0);
-        b.jacobian(0, k) += ex.x();
-        b.jacobian(1, k) += ex.y();
-        b.jacobian(0, k + 1) += ez.x();
-        b.jacobian(1, k + 1) += ez.y();
-        b.jacobian(2, k + 2) += 1.0;
+        double* c0 = jb + 3 * k0;
+        c0[0] = rpj.c, c0[1] = rpj.s, c0[2] = 0.0;
+        c0[3] = -rpj.s, c0[4] = rpj.c, c0[5] = 0.0;
+        c0[6] = 0.0, c0[7] = 0.0, c0[8] = 1.0;
         break;
       }
-      case JointType::revolute: b.jacobian(2, k) += 1.0; break;
+      case JointType::revolute: {
+        double* c0 = jb + 3 * k0;
+        c0[0] = 0.0, c0[1] = 0.0, c0[2] = 1.0;
+        break;
+      }
       case JointType::prismatic: {
-        const Vec2 ex = rpj * Vec2(1.0, 0.0);
-        b.jacobian(0, k) += ex.x();
-        b.jacobian(1, k) += ex.y();
+        double* c0 = jb + 3 * k0;
+        c0[0] = rpj.c, c0[1] = rpj.s, c0[2] = 0.0;
         break;
       }
       case JointType::prescribed:
       case JointType::weld: break;
     }
-    // The child's own rotation carries its joint point: v -= omega_c perp(sigma).
-    const Vec2 ps = perp(sigma);
-    b.jacobian.row(0) -= ps.x() * b.jacobian.row(2);
-    b.jacobian.row(1) -= ps.y() * b.jacobian.row(2);
+    const double ps_x = -sig_z, ps_z = sig_x;  // perp(sigma)
+    for (int c : deps) {
+      double* col = jb + 3 * c;
+      col[0] -= ps_x * col[2];
+      col[1] -= ps_z * col[2];
+    }
 
     // Bias acceleration (the acceleration at q'' = 0): centripetal, Coriolis and driven terms.
-    const double wp = p.angular_velocity;
-    const double wc = b.angular_velocity;
-    const double alpha_c = p.bias.z() + m.angular_acceleration;
-    const Vec2 ap = p.bias.head<2>();
-    const Vec2 a = ap + p.bias.z() * perp(rho) - wp * wp * rho + 2.0 * wp * perp(rel_velocity) +
-                   rpj * m.acceleration - alpha_c * ps + wc * wc * sigma;
-    b.bias = {a.x(), a.y(), alpha_c};
+    const double ap = p.bias.z();  // parent's angular bias acceleration
+    const double alpha_c = ap + m.angular_acceleration;
+    const double ra_x = rpj.c * m.acceleration.x() - rpj.s * m.acceleration.y();
+    const double ra_z = rpj.s * m.acceleration.x() + rpj.c * m.acceleration.y();
+    const double bx = p.bias.x() - ap * rho_z - wp * wp * rho_x - 2.0 * wp * rv_z + ra_x - alpha_c * ps_x + wc * wc * sig_x;
+    const double bz = p.bias.y() + ap * rho_x - wp * wp * rho_z + 2.0 * wp * rv_x + ra_z - alpha_c * ps_z + wc * wc * sig_z;
+    b.bias = Eigen::Vector3d(bx, bz, alpha_c);
   }
 }
 
@@ -270,35 +299,84 @@ void System::compute_forces(std::span<const double> y, Workspace& ws, std::span<
 
 void System::assemble(Workspace& ws) const {
   const int n = coordinates_;
-  ws.mass.setZero(n, n);
-  ws.generalized_force.setZero(n);
+  double* mass = ws.mass.data();  // column-major n x n
+  double* force = ws.generalized_force.data();
+  std::fill(mass, mass + n * n, 0.0);
+  std::fill(force, force + n, 0.0);
   for (int i = 0; i < bodies(); ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const BodyState& b = ws.kinematics.bodies_[ui];
     const Body& body = bodies_[ui];
-    const Eigen::Vector3d d(body.mass, body.mass, body.inertia);
-    const Eigen::Vector3d net = ws.forces.wrench_[ui] - d.cwiseProduct(b.bias);
-    for (int c = 0; c < n; ++c) {
-      const double j0 = b.jacobian(0, c), j1 = b.jacobian(1, c), j2 = b.jacobian(2, c);
-      if (j0 == 0.0 && j1 == 0.0 && j2 == 0.0) continue;
-      ws.generalized_force(c) += j0 * net.x() + j1 * net.y() + j2 * net.z();
-      const double m0 = d.x() * j0, m1 = d.y() * j1, m2 = d.z() * j2;
-      for (int r = c; r < n; ++r)
-        ws.mass(r, c) += m0 * b.jacobian(0, r) + m1 * b.jacobian(1, r) + m2 * b.jacobian(2, r);
+    const Eigen::Vector3d& w = ws.forces.wrench_[ui];
+    const double net0 = w.x() - body.mass * b.bias.x();
+    const double net1 = w.y() - body.mass * b.bias.y();
+    const double net2 = w.z() - body.inertia * b.bias.z();
+    const double* jac = b.jacobian.data();
+    const std::vector<int>& deps = depends_[ui];
+    for (std::size_t a = 0; a < deps.size(); ++a) {
+      const int c = deps[a];
+      const double* jc = jac + 3 * c;
+      force[c] += jc[0] * net0 + jc[1] * net1 + jc[2] * net2;
+      const double m0 = body.mass * jc[0], m1 = body.mass * jc[1], m2 = body.inertia * jc[2];
+      for (std::size_t bb = a; bb < deps.size(); ++bb) {
+        const int r = deps[bb];  // deps are ascending, so r >= c: the lower triangle
+        const double* jr = jac + 3 * r;
+        mass[r + n * c] += m0 * jr[0] + m1 * jr[1] + m2 * jr[2];
+      }
     }
   }
   for (int c = 0; c < n; ++c)
-    for (int r = c + 1; r < n; ++r) ws.mass(c, r) = ws.mass(r, c);
+    for (int r = c + 1; r < n; ++r) mass[c + n * r] = mass[r + n * c];
 }
+
+namespace {
+// In-place LDL^T factorisation of a small SPD matrix (column-major n x n:
+// L below the diagonal, the reciprocals of D on it) and the solve of
+// L D L^T x = b. No square roots, and one division per column: for the
+// handful of coordinates of a mechanism plain loops beat a general library.
+bool ldlt(double* a, int n) {
+  double d[kMaxCoordinates];
+  for (int j = 0; j < n; ++j) {
+    double djj = a[j + n * j];
+    for (int k = 0; k < j; ++k) djj -= a[j + n * k] * a[j + n * k] * d[k];
+    if (!(djj > 0.0)) return false;
+    d[j] = djj;
+    const double inv = 1.0 / djj;
+    for (int i = j + 1; i < n; ++i) {
+      double v = a[i + n * j];
+      for (int k = 0; k < j; ++k) v -= a[i + n * k] * a[j + n * k] * d[k];
+      a[i + n * j] = v * inv;
+    }
+    a[j + n * j] = inv;
+  }
+  return true;
+}
+
+void ldlt_solve(const double* a, int n, double* x) {
+  for (int i = 0; i < n; ++i) {
+    double v = x[i];
+    for (int k = 0; k < i; ++k) v -= a[i + n * k] * x[k];
+    x[i] = v;
+  }
+  for (int i = 0; i < n; ++i) x[i] *= a[i + n * i];
+  for (int i = n - 1; i >= 0; --i) {
+    double v = x[i];
+    for (int k = i + 1; k < n; ++k) v -= a[k + n * i] * x[k];
+    x[i] = v;
+  }
+}
+}  // namespace
 
 bool System::derivatives(double t, std::span<const double> y, std::span<double> dydt, Workspace& ws) const {
   const auto n = static_cast<std::size_t>(coordinates_);
   compute_kinematics(t, y, ws, false);
   compute_forces(y, ws, dydt.subspan(2 * n));
   assemble(ws);
-  ws.llt.compute(ws.mass);
-  if (ws.llt.info() != Eigen::Success) return false;
-  ws.acceleration = ws.llt.solve(ws.generalized_force);
+  const int nc = coordinates_;
+  std::copy(ws.mass.data(), ws.mass.data() + nc * nc, ws.factor.data());
+  if (!ldlt(ws.factor.data(), nc)) return false;
+  std::copy(ws.generalized_force.data(), ws.generalized_force.data() + nc, ws.acceleration.data());
+  ldlt_solve(ws.factor.data(), nc, ws.acceleration.data());
   bool finite = true;
   for (std::size_t i = 0; i < n; ++i) {
     dydt[i] = y[n + i];

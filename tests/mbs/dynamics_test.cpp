@@ -213,8 +213,8 @@ TEST(MbsDynamics, ImpactPenetrationAndReboundFollowFromEnergy) {
 }
 
 // A body bobbing on a spring whose free swing dips 0.1 mm into stiff ground:
-// with the approach bound switched off (contact_step = max_step) only the
-// in-step check stands between the integrator and a skipped contact.
+// with the approach bound switched off only the in-step check stands between
+// the integrator and a skipped contact.
 TEST(MbsDynamics, ContactInsideOneStepIsNotSteppedOver) {
   const double m = 1.0, k = 400.0;
   System sys(Vec2::Zero());
@@ -233,7 +233,7 @@ TEST(MbsDynamics, ContactInsideOneStepIsNotSteppedOver) {
   s.q()[0] = 0.1;  // swings between +0.1 and -0.1; the ground is at -0.0999
   IntegratorOptions o;
   o.max_step = 0.05;
-  o.contact_step = 0.05;
+  o.approach_bound = false;
   o.relative_tolerance = 1e-4;
   o.absolute_tolerance = 1e-6;
   Integrator integ(sys, o);

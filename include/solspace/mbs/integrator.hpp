@@ -10,8 +10,8 @@
 //   - a step at whose ends a contact is open but whose gap turned from closing
 //     to opening (a minimum inside the step) is checked on its dense output;
 //     if the gap dips below zero there, the step is rejected and retried with
-//     a quarter of its length: a whole impact inside one step cannot pass
-//     unseen.
+//     a quarter of its length (but not below contact_step): a whole impact
+//     inside one step longer than contact_step cannot pass unseen.
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -28,7 +28,8 @@ struct IntegratorOptions {
   double initial_step = 1e-5;     // s
   double max_step = 2e-3;         // s
   double min_step = 1e-12;        // s: below this the integration fails
-  double contact_step = 2e-5;     // s: the approach bound never asks for less
+  double contact_step = 2e-5;     // s: the approach bound and the in-step check never ask for less
+  bool approach_bound = true;     // bound steps by the time to impact (off only to test the in-step check)
   std::size_t max_steps = 1'000'000;  // accepted plus rejected, per Integrator
 
   bool IsValid(std::string* why = nullptr) const;
@@ -60,8 +61,9 @@ class Integrator {
   Integrator& operator=(Integrator&&) noexcept;
 
   // Starts (or restarts) from `state`. Call it again after changing the state
-  // from outside (an event that moves an anchor, a discrete update).
-  IntegrationResult start(const State& state);
+  // from outside (an event that moves an anchor, a discrete update); with
+  // keep_step_size the step size the controller had reached is kept.
+  IntegrationResult start(const State& state, bool keep_step_size = false);
   // Advances to exactly t_end. After each accepted step [t0, t1] it calls
   // on_step(t0, t1); inside the callback, interpolate() gives the state at
   // any time of that step. The callback returns false to stop at t1.
@@ -69,6 +71,9 @@ class Integrator {
   IntegrationResult advance_to(double t_end);
   // The state at time t within the last accepted step (dense output).
   void interpolate(double t, std::span<double> y) const;
+  // Inside on_step: the state at the step's end and the kinematics there.
+  std::span<const double> step_end() const;
+  const Kinematics& step_end_kinematics() const;
 
   const State& state() const;
   const IntegratorStatistics& statistics() const;

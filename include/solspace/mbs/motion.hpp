@@ -16,12 +16,14 @@ struct RelativeMotion {
   double angle = 0.0;                // rotation of the joint
   double angular_velocity = 0.0;
   double angular_acceleration = 0.0;
+  Rotation rotation;                 // of `angle`: laws fill it, to spare the system a sine and cosine
 };
 
 class MotionLaw {
  public:
   virtual ~MotionLaw() = default;
-  // Must not allocate: it is called inside the equations of motion.
+  // Fills every field of `out`, `rotation` consistent with `angle`. Must not
+  // allocate: it is called inside the equations of motion.
   virtual void evaluate(double t, RelativeMotion& out) const = 0;
 };
 

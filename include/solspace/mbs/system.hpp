@@ -22,7 +22,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "solspace/mbs/geometry.hpp"
@@ -172,7 +171,7 @@ struct Workspace {
   CoordinateMatrix mass;
   CoordinateVector generalized_force;
   CoordinateVector acceleration;  // q''
-  Eigen::LLT<CoordinateMatrix> llt;
+  CoordinateMatrix factor;        // Cholesky factor of the mass matrix (lower triangle)
   std::vector<RelativeMotion> motions;  // one per body
   std::vector<double> aux_scratch;      // auxiliary rates nobody asked for (statics)
 };
@@ -236,6 +235,9 @@ class System {
   Vec2 gravity_;
   std::vector<Body> bodies_;
   std::vector<Joint> joints_;
+  std::vector<Rotation> joint_rotation_;   // of parent_angle
+  std::vector<Rotation> child_inverse_;    // of -child_angle
+  std::vector<std::vector<int>> depends_;  // coordinates a body's motion depends on (its own and its ancestors')
   std::vector<int> offsets_;
   std::vector<std::shared_ptr<const ForceElement>> elements_;
   std::vector<int> aux_offsets_;

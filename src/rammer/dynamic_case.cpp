@@ -1,0 +1,446 @@
+#include "solspace/rammer/dynamic_case.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "solspace/mbs/elements.hpp"
+#include "solspace/mbs/statics.hpp"
+#include "solspace/rammer/assembly.hpp"
+#include "solspace/rammer/mechanism.hpp"
+#include "solspace/vibration/wh.hpp"
+
+namespace solspace::rammer {
+
+using mbs::Vec2;
+
+namespace {
+
+// The Poincare section: the body's height and pitch, the plate's slide, the
+// mount's deflection, all seven rates, the operator's hand offset and the
+// anchor speed. The forward position is left out: it grows from cycle to cycle.
+constexpr std::size_t kSection = 15;
+using Section = std::array<double, kSection>;
+constexpr std::size_t kMaxPeriod = 16;
+using Residuals = std::array<double, kMaxPeriod + 1>;  // [P], P = 1..max_period
+
+// Smallest scales for the periodicity test, so that a component that hardly
+// moves does not demand an absurd relative accuracy.
+constexpr double kPositionFloor = 1e-4;  // m, rad
+constexpr double kRateFloor = 1e-3;      // m/s, rad/s
+
+struct Layout {
+  std::size_t n = 0;     // coordinates
+  std::size_t hand = 0;  // first auxiliary state of the operator, in y
+};
+
+Section section_of(std::span<const double> y, const Layout& l, double hand_x) {
+  Section s{};
+  for (std::size_t i = 0; i < 6; ++i) s[i] = y[1 + i];        // q1..q6
+  for (std::size_t i = 0; i < 7; ++i) s[6 + i] = y[l.n + i];  // u0..u6
+  s[13] = hand_x - y[l.hand + OperatorHand::anchor_x];
+  s[14] = y[l.hand + OperatorHand::anchor_speed];
+  return s;
+}
+
+struct Range {
+  Section lo, hi;
+  void reset() {
+    lo.fill(std::numeric_limits<double>::infinity());
+    hi.fill(-std::numeric_limits<double>::infinity());
+  }
+  void add(const Section& s) {
+    for (std::size_t i = 0; i < kSection; ++i) {
+      lo[i] = std::min(lo[i], s[i]);
+      hi[i] = std::max(hi[i], s[i]);
+    }
+  }
+  double scale(std::size_t i) const {
+    const double floor = (i < 6 || i == 13) ? kPositionFloor : kRateFloor;
+    // The anchor speed is constant within a cycle: measure it against the body's speed swing.
+    const std::size_t j = i == 14 ? 6 : i;
+    return std::max(hi[j] - lo[j], floor);
+  }
+};
+
+double residual(const Section& a, const Section& b, const Range& range) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < kSection; ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / range.scale(i));
+  return worst;
+}
+
+// The Wh-weighted RMS of one periodic window: the filter runs over copies of
+// the window until its transient has died out, then over the window itself.
+double weighted_rms_periodic(const vibration::WhFilter& filter, const std::vector<double>& window,
+                             std::vector<double>& scratch) {
+  const std::size_t n = window.size();
+  const double settle = vibration::wh_settling_time_s(1e-4) * filter.sample_rate_hz();
+  const std::size_t copies = 1 + static_cast<std::size_t>(std::ceil(settle / static_cast<double>(n)));
+  scratch.resize(n * (copies + 1));
+  for (std::size_t c = 0; c <= copies; ++c) std::copy(window.begin(), window.end(), scratch.begin() + c * n);
+  return std::sqrt(filter.weighted_mean_square(scratch, copies * n, n));
+}
+
+double rms_of(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
+}
+
+double soil_force(const RammerAssembly& a, const mbs::Kinematics& kin) {
+  double total = 0.0;
+  for (int c : {a.front, a.rear}) {
+    double fn = 0.0, ft = 0.0;
+    static_cast<const mbs::ImpactContact&>(*a.system.force_elements()[static_cast<std::size_t>(c)])
+        .contact_force(kin, fn, ft);
+    total += fn;
+  }
+  return total;
+}
+
+// What one sampled state gives: the holding point's acceleration in the
+// body frame, the soil force, and the sole's position.
+struct Sample {
+  Vec2 a_local;
+  double soil_force = 0.0;
+  double sole_height = 0.0;
+  double sole_x = 0.0;
+};
+
+Sample evaluate_sample(const RammerAssembly& a, double t, std::span<const double> y, std::vector<double>& dydt,
+                       mbs::Workspace& ws) {
+  Sample out;
+  const mbs::System& sys = a.system;
+  sys.derivatives(t, y, dydt, ws);
+  const Vec2 acc = sys.point_acceleration(ws, a.top, a.handle_point);
+  out.a_local = ws.kinematics.rotation(a.body).inverse_times(acc);
+  out.soil_force = soil_force(a, ws.kinematics);
+  const Vec2 sole = ws.kinematics.point_position(a.plate, a.sole_center);
+  out.sole_height = sole.y();
+  out.sole_x = sole.x();
+  return out;
+}
+
+// The sampled states of the most recent cycles: cycle k (1-based), sample j
+// (1..per_cycle) at time (k - 1) T + j / fs.
+class CycleRing {
+ public:
+  CycleRing(int cycles, int per_cycle, std::size_t ny)
+      : cycles_(cycles), per_cycle_(per_cycle), ny_(ny),
+        data_(static_cast<std::size_t>(cycles) * static_cast<std::size_t>(per_cycle) * ny),
+        peak_(static_cast<std::size_t>(cycles), 0.0) {}
+  std::span<double> slot(int k, int j) {
+    const auto row = static_cast<std::size_t>(((k - 1) % cycles_) * per_cycle_ + (j - 1));
+    return {data_.data() + row * ny_, ny_};
+  }
+  double& peak_force(int k) { return peak_[static_cast<std::size_t>((k - 1) % cycles_)]; }
+  int cycles() const { return cycles_; }
+
+ private:
+  int cycles_, per_cycle_;
+  std::size_t ny_;
+  std::vector<double> data_;
+  std::vector<double> peak_;
+};
+
+}  // namespace
+
+DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const DynamicOptions& options) {
+  DynamicCaseResult res;
+  auto failed = [&res](std::string why) {
+    res.ok = false;
+    res.failure = std::move(why);
+    return res;
+  };
+  std::string why;
+  if (!p.IsValid(&why)) return failed("invalid parameters: " + why);
+  const SimulationSettings& set = p.simulation;
+  const double alpha = p.tilt();
+  const double period = 1.0 / p.frequency;
+  const int per_cycle = set.samples_per_cycle;
+  const double fs = per_cycle * p.frequency;
+  const int max_period = std::min<int>(set.max_period, static_cast<int>(kMaxPeriod));
+  const int window_wanted = options.window_cycles > 0 ? options.window_cycles : set.window_cycles;
+
+  // 1. The machine standing on the soil: static equilibrium, the forward
+  // position held (without friction at rest nothing else fixes it).
+  const RammerAssembly standing = assemble_rammer(p, AssemblyKind::standing);
+  mbs::State s0 = standing.system.make_state();
+  {
+    const double upper_weight = (p.total_mass() - p.plate.mass) * p.gravity;
+    const double compression = upper_weight * std::cos(alpha) / p.spring_stiffness;
+    const double k_soil = p.soil_stiffness_si();
+    const double sink = k_soil > 0 ? std::pow(0.5 * p.total_mass() * p.gravity / k_soil, 1.0 / p.soil_exponent) : 0.0;
+    auto q = s0.q();
+    q[0] = compression * std::sin(alpha);
+    q[1] = -compression * std::cos(alpha) - sink;
+    q[3] = compression;
+  }
+  mbs::StaticOptions so;
+  so.locked = {0};
+  so.residual_tolerance = 1e-6;
+  so.max_update = 0.01;
+  const mbs::StaticSummary standing_sum = mbs::solve_static(standing.system, s0, so);
+  if (!standing_sum.converged)
+    return failed("no static equilibrium of the machine on the soil: " + standing_sum.BriefReport());
+
+  // 2. The dynamic system. The operator takes hold where the handle stands
+  // and keeps his distance to the sole.
+  const RammerAssembly dyn = assemble_rammer(p, AssemblyKind::dynamic);
+  const mbs::System& sys = dyn.system;
+  Layout layout;
+  layout.n = static_cast<std::size_t>(sys.coordinates());
+  layout.hand = 2 * layout.n + static_cast<std::size_t>(sys.auxiliary_offset(dyn.hand));
+  mbs::State state = sys.make_state();
+  std::copy(s0.q().begin(), s0.q().end(), state.q().begin());
+  mbs::Workspace ws = sys.make_workspace();
+  sys.compute_kinematics(0.0, state.y, ws, true);
+  const Vec2 handle_static = ws.kinematics.point_position(dyn.top, dyn.handle_point);
+  const double hand_distance = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x() - handle_static.x();
+  state.y[layout.hand + OperatorHand::anchor_x] = handle_static.x();
+  state.y[layout.hand + OperatorHand::anchor_z] = handle_static.y();
+  if (options.start) {
+    const PeriodicState& start = *options.start;
+    if (start.y.size() != state.y.size()) return failed("the warm start does not fit the dynamic system");
+    state.y = start.y;
+    sys.compute_kinematics(0.0, state.y, ws);
+    const Vec2 handle = ws.kinematics.point_position(dyn.top, dyn.handle_point);
+    state.y[layout.hand + OperatorHand::anchor_x] = handle.x() - start.hand_offset_x;
+    state.y[layout.hand + OperatorHand::anchor_z] = handle_static.y();
+    state.y[layout.hand + OperatorHand::distance_integral] = 0.0;
+  }
+
+  mbs::IntegratorOptions io;
+  io.relative_tolerance = set.relative_tolerance;
+  io.absolute_tolerance = set.absolute_tolerance;
+  io.max_step = set.max_step;
+  io.contact_step = set.contact_step;
+  io.initial_step = std::min(1e-5, set.max_step);
+  io.min_step = 1e-13;
+  io.max_steps = static_cast<std::size_t>(set.max_steps);
+  mbs::Integrator integ(sys, io);
+  if (auto r = integ.start(state); !r.ok()) return failed("dynamic load case: " + r.message);
+
+  const std::size_t ny = state.y.size();
+  sys.compute_kinematics(0.0, state.y, ws);
+  std::vector<Section> sections;
+  std::vector<Residuals> residuals;
+  std::vector<double> boundary_x;  // body forward position at each boundary
+  const std::size_t expected = static_cast<std::size_t>(set.max_settle_cycles) + 2;
+  sections.reserve(expected);
+  residuals.reserve(expected);
+  boundary_x.reserve(expected);
+  sections.push_back(section_of(state.y, layout, ws.kinematics.point_position(dyn.top, dyn.handle_point).x()));
+  residuals.emplace_back().fill(std::numeric_limits<double>::infinity());
+  boundary_x.push_back(state.q()[0]);
+  double sole_x_prev = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x();
+  Range range;
+
+  // Monitors and sampling inside the steps.
+  const int ring_cycles = window_wanted + max_period - 1;
+  CycleRing ring(ring_cycles, per_cycle, ny);
+  std::string monitor_failure;
+  int k = 0;            // the cycle being integrated (1-based)
+  int next_sample = 1;  // within cycle k
+  const bool record = options.record;
+  long record_next = 1;  // sample j at j / fs
+  std::vector<double> record_states, record_times;
+  if (record) {
+    record_states.assign(state.y.begin(), state.y.end());
+    record_times.push_back(0.0);
+  }
+  const double max_pitch = mbs::deg_to_rad(set.max_pitch);
+  const double min_spring = 0.1 * dyn.installed_spring_length;
+  const auto& spring =
+      static_cast<const mbs::SpringDamper&>(*sys.force_elements()[static_cast<std::size_t>(dyn.spring)]);
+
+  auto on_step = [&](double t0, double t1) {
+    const std::span<const double> y = integ.step_end();
+    const mbs::Kinematics& kin = integ.step_end_kinematics();
+    range.add(section_of(y, layout, kin.point_position(dyn.top, dyn.handle_point).x()));
+    const double sole_height = kin.point_position(dyn.plate, dyn.sole_center).y();
+    if (sole_height > set.max_jump_height) {
+      monitor_failure = fmt::format("the machine flies off: the sole is {:.2f} m above the soil at t = {:.3f} s",
+                                    sole_height, t1);
+      return false;
+    }
+    if (std::abs(y[2]) > max_pitch) {
+      monitor_failure =
+          fmt::format("the machine tips over: pitch {:.1f} deg at t = {:.3f} s", mbs::rad_to_deg(y[2]), t1);
+      return false;
+    }
+    if (spring.length(kin) < min_spring) {
+      monitor_failure = fmt::format("the main spring is compressed to {:.3f} m (coil bind) at t = {:.3f} s",
+                                    spring.length(kin), t1);
+      return false;
+    }
+    double& peak = ring.peak_force(k);
+    peak = std::max(peak, soil_force(dyn, kin));
+    const double cycle_start = (k - 1) * period;
+    while (next_sample <= per_cycle) {
+      const double t = cycle_start + next_sample / fs;
+      if (t > t1 + 1e-12) break;
+      integ.interpolate(std::clamp(t, t0, t1), ring.slot(k, next_sample));
+      ++next_sample;
+    }
+    while (record) {
+      const double t = static_cast<double>(record_next) / fs;
+      if (t > t1 + 1e-12) break;
+      const std::size_t row = record_states.size();
+      record_states.resize(row + ny);
+      integ.interpolate(std::clamp(t, t0, t1), std::span<double>(record_states.data() + row, ny));
+      record_times.push_back(t);
+      ++record_next;
+    }
+    return true;
+  };
+
+  // The time series of the whole run (also for a failed run: it shows why).
+  std::vector<double> dydt(ny);
+  mbs::Workspace sws = sys.make_workspace();
+  const vibration::WhFilter filter(fs);
+  auto build_series = [&] {
+    if (!record) return;
+    RammerTimeSeries& ts = res.series;
+    ts = RammerTimeSeries{};
+    ts.sample_rate = fs;
+    for (std::size_t j = 0; j < record_times.size(); ++j) {
+      const double t = record_times[j];
+      const std::span<const double> y(record_states.data() + j * ny, ny);
+      const Sample smp = evaluate_sample(dyn, t, y, dydt, sws);
+      const mbs::BodyState& top = sws.kinematics.body(dyn.top);
+      ts.time.push_back(t);
+      ts.crank_angle.push_back(std::fmod(mbs::rad_to_deg(dyn.piston_law->crank_angle(t)), 360.0));
+      ts.a_x.push_back(smp.a_local.x());
+      ts.a_z.push_back(smp.a_local.y());
+      ts.body_x.push_back(sws.kinematics.body(dyn.body).position.x());
+      ts.body_z.push_back(sws.kinematics.body(dyn.body).position.y());
+      ts.body_pitch.push_back(mbs::rad_to_deg(y[2]));
+      ts.top_x.push_back(top.position.x());
+      ts.top_z.push_back(top.position.y());
+      ts.top_pitch.push_back(mbs::rad_to_deg(y[static_cast<std::size_t>(dyn.top_coordinates) + 2]));
+      ts.plate_x.push_back(smp.sole_x);
+      ts.plate_z.push_back(smp.sole_height);
+      ts.soil_force.push_back(smp.soil_force);
+    }
+    ts.a_wx = filter.apply(ts.a_x);
+    ts.a_wz = filter.apply(ts.a_z);
+  };
+  auto run_failed = [&](std::string reason) {
+    res.statistics = integ.statistics();
+    res.simulated_time = integ.state().time;
+    build_series();
+    return failed(std::move(reason));
+  };
+
+  int period_found = 0, window = 0;
+  for (;;) {
+    ++k;
+    range.reset();
+    next_sample = 1;
+    ring.peak_force(k) = 0.0;
+    const mbs::IntegrationResult r = integ.advance_to(k * period, on_step);
+    if (!monitor_failure.empty()) return run_failed(monitor_failure);
+    if (!r.ok()) return run_failed("dynamic load case: " + r.message);
+
+    // The Poincare section at the cycle boundary, then the operator's step.
+    state = integ.state();
+    sys.compute_kinematics(state.time, state.y, ws);
+    sections.push_back(section_of(state.y, layout, ws.kinematics.point_position(dyn.top, dyn.handle_point).x()));
+    boundary_x.push_back(state.q()[0]);
+    Residuals& res_k = residuals.emplace_back();
+    res_k.fill(std::numeric_limits<double>::infinity());
+    for (int P = 1; P <= max_period && P <= k; ++P)
+      res_k[static_cast<std::size_t>(P)] =
+          residual(sections[static_cast<std::size_t>(k)], sections[static_cast<std::size_t>(k - P)], range);
+
+    // The operator walks at the sole's mean speed over the last cycle and
+    // corrects a share of his mean distance error per cycle.
+    double* hand = state.y.data() + layout.hand;
+    const double sole_x = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x();
+    const double distance_error = hand[OperatorHand::distance_integral] / period - hand_distance;
+    hand[OperatorHand::anchor_speed] = (sole_x - sole_x_prev) / period + p.hand_follow_gain * distance_error / period;
+    hand[OperatorHand::distance_integral] = 0.0;
+    sole_x_prev = sole_x;
+    if (auto rs = integ.start(state, true); !rs.ok()) return run_failed("dynamic load case: " + rs.message);
+    if (std::getenv("SOLSPACE_RAMMER_TRACE")) {
+      const Section& a = sections[static_cast<std::size_t>(k)];
+      const Section& b = sections[static_cast<std::size_t>(k - 1)];
+      fmt::print(stderr, "cycle {:3d} res1 {:.2e} |", k, res_k[1]);
+      for (std::size_t i = 0; i < kSection; ++i) fmt::print(stderr, " {:.0e}", std::abs(a[i] - b[i]) / range.scale(i));
+      fmt::print(stderr, "\n");
+    }
+
+    if (k >= set.min_settle_cycles)
+      for (int P = 1; P <= max_period && !period_found; ++P) {
+        const int w = (window_wanted + P - 1) / P * P;
+        if (k >= std::max(P + 1, w) && res_k[static_cast<std::size_t>(P)] < set.periodicity_tolerance &&
+            residuals[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(P)] < set.periodicity_tolerance) {
+          period_found = P;
+          window = w;
+        }
+      }
+    if (period_found) break;
+    if (k >= set.max_settle_cycles) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int P = 1; P <= max_period && P <= k; ++P) best = std::min(best, res_k[static_cast<std::size_t>(P)]);
+      return run_failed(fmt::format("no periodic state after {} crank cycles (Poincare residual {:.2g}, tolerance {:.2g})",
+                                    k, best, set.periodicity_tolerance));
+    }
+  }
+  res.settle_cycles = k;
+  res.period_cycles = period_found;
+  res.periodicity = residuals[static_cast<std::size_t>(k)][static_cast<std::size_t>(period_found)];
+  res.window_cycles = window;
+  res.window_start = (k - window) * period;
+  res.simulated_time = integ.state().time;
+  res.mean_speed = -(boundary_x[static_cast<std::size_t>(k)] - boundary_x[static_cast<std::size_t>(k - window)]) /
+                   (window * period);
+  res.statistics = integ.statistics();
+
+  // 3. The window: the last `window` cycles, already periodic.
+  const long total = static_cast<long>(window) * per_cycle;
+  res.window_a_x.resize(static_cast<std::size_t>(total));
+  res.window_a_z.resize(static_cast<std::size_t>(total));
+  double jump = 0.0, peak = 0.0;
+  for (int c = k - window + 1; c <= k; ++c) {
+    peak = std::max(peak, ring.peak_force(c));
+    for (int j = 1; j <= per_cycle; ++j) {
+      const double t = (c - 1) * period + j / fs;
+      const Sample smp = evaluate_sample(dyn, t, ring.slot(c, j), dydt, sws);
+      const auto idx = static_cast<std::size_t>((c - (k - window + 1)) * per_cycle + j - 1);
+      res.window_a_x[idx] = smp.a_local.x();
+      res.window_a_z[idx] = smp.a_local.y();
+      peak = std::max(peak, smp.soil_force);
+      jump = std::max(jump, smp.sole_height);
+    }
+  }
+  res.jump_height = jump;
+  res.peak_soil_force = peak;
+  std::vector<double> scratch;
+  res.a_hwx = weighted_rms_periodic(filter, res.window_a_x, scratch);
+  res.a_hwz = weighted_rms_periodic(filter, res.window_a_z, scratch);
+  res.a_hv = std::sqrt(res.a_hwx * res.a_hwx + res.a_hwz * res.a_hwz);
+  res.a_rms_x = rms_of(res.window_a_x);
+  res.a_rms_z = rms_of(res.window_a_z);
+  if (!std::isfinite(res.a_hv)) return run_failed("the holding point's acceleration is not finite");
+
+  // The end state, moved back to x = 0, as a warm start for nearby designs.
+  res.end_state.y = state.y;
+  sys.compute_kinematics(state.time, state.y, ws);
+  const Vec2 handle_end = ws.kinematics.point_position(dyn.top, dyn.handle_point);
+  res.end_state.hand_offset_x = handle_end.x() - state.y[layout.hand + OperatorHand::anchor_x];
+  res.end_state.hand_offset_z = handle_end.y() - state.y[layout.hand + OperatorHand::anchor_z];
+  const double shift = state.q()[0];
+  res.end_state.y[0] -= shift;
+  res.end_state.y[layout.hand + OperatorHand::anchor_x] -= shift;
+  build_series();
+  res.ok = true;
+  return res;
+}
+
+}  // namespace solspace::rammer
