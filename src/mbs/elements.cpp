@@ -25,7 +25,7 @@ bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 Bushing::Bushing(std::string name, int body_a, Vec2 point_a, int body_b, Vec2 point_b, BushingProperties properties)
     : ForceElement(std::move(name)), a_(body_a), b_(body_b), pa_(std::move(point_a)), pb_(std::move(point_b)),
-      p_(std::move(properties)) {
+      p_(std::move(properties)), frame_(p_.frame_angle) {
   require(a_ != b_, this->name(), "connects a body to itself");
   require(finite_nonnegative(p_.stiffness_x) && finite_nonnegative(p_.stiffness_z) &&
               finite_nonnegative(p_.stiffness_rotation),
@@ -37,7 +37,7 @@ Bushing::Bushing(std::string name, int body_a, Vec2 point_a, int body_b, Vec2 po
 
 BushingDeflection Bushing::deflection(const Kinematics& kin) const {
   BushingDeflection d;
-  const Rotation axes = kin.rotation(a_) * Rotation(p_.frame_angle);
+  const Rotation axes = kin.rotation(a_) * frame_;
   const Vec2 ra = kin.point_position(a_, pa_);
   const Vec2 rb = kin.point_position(b_, pb_);
   const Vec2 rel = rb - ra;
@@ -54,7 +54,7 @@ void Bushing::load_on_b(const Kinematics& kin, Vec2& force, double& torque) cons
   const BushingDeflection d = deflection(kin);
   const Vec2 local(-p_.stiffness_x * d.translation.x() - p_.damping_x * d.translation_rate.x() + p_.preload_force.x(),
                    -p_.stiffness_z * d.translation.y() - p_.damping_z * d.translation_rate.y() + p_.preload_force.y());
-  force = (kin.rotation(a_) * Rotation(p_.frame_angle)) * local;
+  force = (kin.rotation(a_) * frame_) * local;
   torque = -p_.stiffness_rotation * d.rotation - p_.damping_rotation * d.rotation_rate + p_.preload_torque;
 }
 

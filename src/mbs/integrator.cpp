@@ -19,6 +19,8 @@ bool IntegratorOptions::IsValid(std::string* why) const {
   };
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) return bad("relative_tolerance must be in (0, 1)");
   if (!(absolute_tolerance > 0.0 && std::isfinite(absolute_tolerance))) return bad("absolute_tolerance must be > 0");
+  if (!(rate_absolute_tolerance >= 0.0 && std::isfinite(rate_absolute_tolerance)))
+    return bad("rate_absolute_tolerance must be >= 0");
   if (!(max_step > 0.0 && std::isfinite(max_step))) return bad("max_step must be > 0");
   if (!(min_step > 0.0 && min_step < max_step)) return bad("min_step must be in (0, max_step)");
   if (!(initial_step >= min_step && initial_step <= max_step)) return bad("initial_step must be in [min_step, max_step]");
@@ -41,7 +43,40 @@ std::string to_string(IntegrationStatus status) {
 namespace {
 using StateVector = std::vector<double>;
 using Dopri5 = odeint::runge_kutta_dopri5<StateVector>;
-using Controlled = odeint::controlled_runge_kutta<Dopri5>;
+
+// The error norm of odeint's default checker (max over the components of
+// |err| / (atol + rtol (|x| + dt |dx/dt|))), with one absolute tolerance per
+// component: the coordinates, their rates and the auxiliary states carry
+// different units.
+class ComponentErrorChecker {
+ public:
+  using value_type = double;
+  using algebra_type = odeint::range_algebra;
+  using operations_type = odeint::default_operations;
+  ComponentErrorChecker() = default;
+  ComponentErrorChecker(std::vector<double> atol, double rtol) : atol_(std::move(atol)), rtol_(rtol) {}
+  template <class State, class Deriv, class Err, class Time>
+  double error(algebra_type&, const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    double worst = 0.0;
+    const double adt = std::abs(dt);
+    for (std::size_t i = 0; i < x_err.size(); ++i) {
+      const double scale = atol_[i] + rtol_ * (std::abs(x_old[i]) + adt * std::abs(dxdt_old[i]));
+      worst = std::max(worst, std::abs(x_err[i]) / scale);
+    }
+    return worst;
+  }
+  template <class State, class Deriv, class Err, class Time>
+  double error(const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    algebra_type a;
+    return error(a, x_old, dxdt_old, x_err, dt);
+  }
+
+ private:
+  std::vector<double> atol_;
+  double rtol_ = 1e-6;
+};
+
+using Controlled = odeint::controlled_runge_kutta<Dopri5, ComponentErrorChecker>;
 
 struct Rhs {
   const System* system;
@@ -58,6 +93,14 @@ struct Rhs {
 };
 
 constexpr int kInteriorChecks = 8;
+
+std::vector<double> component_tolerances(const System& s, const IntegratorOptions& o) {
+  const auto n = static_cast<std::size_t>(s.coordinates());
+  std::vector<double> atol(static_cast<std::size_t>(s.state_size()), o.absolute_tolerance);
+  const double rates = o.rate_absolute_tolerance > 0.0 ? o.rate_absolute_tolerance : o.absolute_tolerance;
+  for (std::size_t i = n; i < 2 * n; ++i) atol[i] = rates;
+  return atol;
+}
 
 struct Gap {
   double gap = 1.0;
@@ -85,7 +128,7 @@ struct Integrator::Impl {
 
   Impl(const System& s, IntegratorOptions o)
       : system(s), options(std::move(o)), ws(s.make_workspace()), check_ws(s.make_workspace()),
-        stepper(Controlled::error_checker_type(options.absolute_tolerance, options.relative_tolerance),
+        stepper(ComponentErrorChecker(component_tolerances(s, options), options.relative_tolerance),
                 Controlled::step_adjuster_type(options.max_step)) {
     for (std::size_t e = 0; e < s.force_elements().size(); ++e)
       if (s.force_elements()[e]->is_contact()) contacts.push_back(static_cast<int>(e));

@@ -68,6 +68,9 @@ int System::add_body(Body body, Joint joint) {
                                             joint.parent));
   if (joint.type == JointType::prescribed && !joint.motion)
     throw std::invalid_argument(fmt::format("mbs: body '{}' has a prescribed joint without a motion law", body.name));
+  if (joint.motion_cache >= 16)
+    throw std::invalid_argument(fmt::format("mbs: body '{}': motion cache slots go from 0 to 15", body.name));
+  motion_caches_ = std::max(motion_caches_, joint.motion_cache + 1);
   const int dofs = coordinate_count(joint.type);
   if (coordinates_ + dofs > kMaxCoordinates)
     throw std::invalid_argument(fmt::format("mbs: more than {} coordinates", kMaxCoordinates));
@@ -135,12 +138,13 @@ Workspace System::make_workspace() const {
   ws.generalized_force.setZero(coordinates_);
   ws.acceleration.setZero(coordinates_);
   ws.motions.resize(bodies_.size());
+  ws.motion_caches.assign(static_cast<std::size_t>(motion_caches_), MotionCache{});
   ws.aux_scratch.assign(static_cast<std::size_t>(auxiliary_), 0.0);
   return ws;
 }
 
 void System::joint_motion(int body, double t, std::span<const double> q, std::span<const double> u, bool frozen,
-                          RelativeMotion& m) const {
+                          RelativeMotion& m, Workspace& ws) const {
   const Joint& j = joints_[static_cast<std::size_t>(body)];
   const auto k = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(body)]);
   m.acceleration.setZero();
@@ -168,7 +172,8 @@ void System::joint_motion(int body, double t, std::span<const double> q, std::sp
       m.rotation = Rotation();
       break;
     case JointType::prescribed:
-      j.motion->evaluate(t, m);
+      if (j.motion_cache >= 0) j.motion->evaluate(t, m, ws.motion_caches[static_cast<std::size_t>(j.motion_cache)]);
+      else j.motion->evaluate(t, m);
       if (frozen) {
         m.velocity.setZero();
         m.acceleration.setZero();
@@ -199,7 +204,7 @@ void System::compute_kinematics(double t, std::span<const double> y, Workspace& 
     const auto ui = static_cast<std::size_t>(i);
     const Joint& j = joints_[ui];
     RelativeMotion& m = ws.motions[ui];
-    joint_motion(i, t, q, u, frozen_drives, m);
+    joint_motion(i, t, q, u, frozen_drives, m, ws);
     const BodyState& p = j.parent == kGround ? ground : kin.bodies_[static_cast<std::size_t>(j.parent)];
     BodyState& b = kin.bodies_[ui];
 

@@ -37,13 +37,13 @@ RammerAssembly assemble_rammer(const RammerParameters& p, AssemblyKind kind) {
   const Vec2 sole(0.0, -p.origin_height);
   const Vec2 along_ground(std::cos(alpha), -std::sin(alpha));  // global +X in the local frame (unloaded)
 
-  SliderCrankLaw::Geometry g;
-  g.radius = p.crank_radius;
-  g.rod_length = p.rod_length;
-  g.rod_cog_fraction = p.rod_cog_fraction;
-  g.piston_cog_below_pin = p.piston_cog_below_pin;
-  g.omega = p.omega();
-  g.phase = mbs::deg_to_rad(kind == AssemblyKind::static_case ? p.static_crank_phase_deg : p.crank_phase_deg);
+  auto g = std::make_shared<SliderCrankLaw::Geometry>();
+  g->radius = p.crank_radius;
+  g->rod_length = p.rod_length;
+  g->rod_cog_fraction = p.rod_cog_fraction;
+  g->piston_cog_below_pin = p.piston_cog_below_pin;
+  g->omega = p.omega();
+  g->phase = mbs::deg_to_rad(kind == AssemblyKind::static_case ? p.static_crank_phase_deg : p.crank_phase_deg);
   auto crank_law = std::make_shared<SliderCrankLaw>(SliderCrankLaw::Part::crank, g);
   auto rod_law = std::make_shared<SliderCrankLaw>(SliderCrankLaw::Part::rod, g);
   auto piston_law = std::make_shared<SliderCrankLaw>(SliderCrankLaw::Part::piston, g);
@@ -85,6 +85,7 @@ RammerAssembly assemble_rammer(const RammerParameters& p, AssemblyKind kind) {
     j.parent = a.body;
     j.parent_point = crank_center - cog_body;
     j.motion = std::move(law);
+    j.motion_cache = 0;  // the crank, rod I and rod II share the crank's state
     return sys.add_body({name, b.mass, b.inertia}, j);
   };
   a.crank = driven("crank", p.crank, crank_law);

@@ -138,6 +138,8 @@ class CycleRing {
     return {data_.data() + row * ny_, ny_};
   }
   double& peak_force(int k) { return peak_[static_cast<std::size_t>((k - 1) % cycles_)]; }
+  // Which cycle's samples a slot holds (0: none yet).
+  int& holds(int k) { return holds_[static_cast<std::size_t>((k - 1) % cycles_)]; }
   int cycles() const { return cycles_; }
 
  private:
@@ -145,6 +147,7 @@ class CycleRing {
   std::size_t ny_;
   std::vector<double> data_;
   std::vector<double> peak_;
+  std::vector<int> holds_ = std::vector<int>(static_cast<std::size_t>(cycles_), 0);
 };
 
 }  // namespace
@@ -168,25 +171,37 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
 
   // 1. The machine standing on the soil: static equilibrium, the forward
   // position held (without friction at rest nothing else fixes it).
-  const RammerAssembly standing = assemble_rammer(p, AssemblyKind::standing);
-  mbs::State s0 = standing.system.make_state();
-  {
-    const double upper_weight = (p.total_mass() - p.plate.mass) * p.gravity;
-    const double compression = upper_weight * std::cos(alpha) / p.spring_stiffness;
-    const double k_soil = p.soil_stiffness_si();
-    const double sink = k_soil > 0 ? std::pow(0.5 * p.total_mass() * p.gravity / k_soil, 1.0 / p.soil_exponent) : 0.0;
-    auto q = s0.q();
-    q[0] = compression * std::sin(alpha);
-    q[1] = -compression * std::cos(alpha) - sink;
-    q[3] = compression;
-  }
-  mbs::StaticOptions so;
-  so.locked = {0};
-  so.residual_tolerance = 1e-6;
-  so.max_update = 0.01;
-  const mbs::StaticSummary standing_sum = mbs::solve_static(standing.system, s0, so);
+  auto standing_equilibrium = [&](const RammerParameters& q, mbs::State& s0) {
+    const RammerAssembly standing = assemble_rammer(q, AssemblyKind::standing);
+    s0 = standing.system.make_state();
+    const double upper_weight = (q.total_mass() - q.plate.mass) * q.gravity;
+    const double compression = upper_weight * std::cos(alpha) / q.spring_stiffness;
+    const double k_soil = q.soil_stiffness_si();
+    const double sink = k_soil > 0 ? std::pow(0.5 * q.total_mass() * q.gravity / k_soil, 1.0 / q.soil_exponent) : 0.0;
+    auto qv = s0.q();
+    qv[0] = compression * std::sin(alpha);
+    qv[1] = -compression * std::cos(alpha) - sink;
+    qv[3] = compression;
+    mbs::StaticOptions so;
+    so.locked = {0};
+    so.residual_tolerance = 1e-6;
+    so.max_update = 0.01;
+    return mbs::solve_static(standing.system, s0, so);
+  };
+  mbs::State s0;
+  const mbs::StaticSummary standing_sum = standing_equilibrium(p, s0);
   if (!standing_sum.converged)
     return failed("no static equilibrium of the machine on the soil: " + standing_sum.BriefReport());
+  // The operator's hold is defined with the crank at mid-stroke (phase 0),
+  // whatever the phase the run starts at.
+  mbs::State s_hold = s0;
+  if (p.crank_phase_deg != 0.0) {
+    RammerParameters mid = p;
+    mid.crank_phase_deg = 0.0;
+    const mbs::StaticSummary hold_sum = standing_equilibrium(mid, s_hold);
+    if (!hold_sum.converged)
+      return failed("no static equilibrium of the machine on the soil: " + hold_sum.BriefReport());
+  }
 
   // 2. The dynamic system. The operator takes hold where the handle stands
   // and keeps his distance to the sole.
@@ -195,14 +210,20 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   Layout layout;
   layout.n = static_cast<std::size_t>(sys.coordinates());
   layout.hand = 2 * layout.n + static_cast<std::size_t>(sys.auxiliary_offset(dyn.hand));
-  mbs::State state = sys.make_state();
-  std::copy(s0.q().begin(), s0.q().end(), state.q().begin());
   mbs::Workspace ws = sys.make_workspace();
-  sys.compute_kinematics(0.0, state.y, ws, true);
+  mbs::State state = sys.make_state();
+  std::copy(s_hold.q().begin(), s_hold.q().end(), state.q().begin());
+  sys.compute_kinematics(-p.crank_phase_deg / 360.0 * period, state.y, ws, true);  // crank at phase 0
   const Vec2 handle_static = ws.kinematics.point_position(dyn.top, dyn.handle_point);
   const double hand_distance = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x() - handle_static.x();
-  state.y[layout.hand + OperatorHand::anchor_x] = handle_static.x();
+  std::copy(s0.q().begin(), s0.q().end(), state.q().begin());
+  sys.compute_kinematics(0.0, state.y, ws, true);
+  const Vec2 handle_start = ws.kinematics.point_position(dyn.top, dyn.handle_point);
+  const double sole_start = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x();
+  // The anchor starts where the hold puts it relative to the sole; its height is the held handle height.
+  state.y[layout.hand + OperatorHand::anchor_x] = sole_start - hand_distance;
   state.y[layout.hand + OperatorHand::anchor_z] = handle_static.y();
+  (void)handle_start;
   if (options.start) {
     const PeriodicState& start = *options.start;
     if (start.y.size() != state.y.size()) return failed("the warm start does not fit the dynamic system");
@@ -217,6 +238,7 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   mbs::IntegratorOptions io;
   io.relative_tolerance = set.relative_tolerance;
   io.absolute_tolerance = set.absolute_tolerance;
+  io.rate_absolute_tolerance = set.rate_absolute_tolerance;
   io.max_step = set.max_step;
   io.contact_step = set.contact_step;
   io.initial_step = std::min(1e-5, set.max_step);
@@ -246,6 +268,7 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   std::string monitor_failure;
   int k = 0;            // the cycle being integrated (1-based)
   int next_sample = 1;  // within cycle k
+  bool sampling = false;  // sample cycle k: only cycles near the periodic state can end up in the window
   const bool record = options.record;
   long record_next = 1;  // sample j at j / fs
   std::vector<double> record_states, record_times;
@@ -281,7 +304,7 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     double& peak = ring.peak_force(k);
     peak = std::max(peak, soil_force(dyn, kin));
     const double cycle_start = (k - 1) * period;
-    while (next_sample <= per_cycle) {
+    while (sampling && next_sample <= per_cycle) {
       const double t = cycle_start + next_sample / fs;
       if (t > t1 + 1e-12) break;
       integ.interpolate(std::clamp(t, t0, t1), ring.slot(k, next_sample));
@@ -343,6 +366,13 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     range.reset();
     next_sample = 1;
     ring.peak_force(k) = 0.0;
+    {
+      double closest = std::numeric_limits<double>::infinity();
+      for (int P = 1; P <= max_period && P < k; ++P)
+        closest = std::min(closest, residuals[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(P)]);
+      sampling = closest < 10.0 * set.periodicity_tolerance;
+    }
+    ring.holds(k) = sampling ? k : 0;
     const mbs::IntegrationResult r = integ.advance_to(k * period, on_step);
     if (!monitor_failure.empty()) return run_failed(monitor_failure);
     if (!r.ok()) return run_failed("dynamic load case: " + r.message);
@@ -378,7 +408,9 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     if (k >= set.min_settle_cycles)
       for (int P = 1; P <= max_period && !period_found; ++P) {
         const int w = (window_wanted + P - 1) / P * P;
-        if (k >= std::max(P + 1, w) && res_k[static_cast<std::size_t>(P)] < set.periodicity_tolerance &&
+        bool sampled = true;
+        for (int c = k - w + 1; c <= k && sampled; ++c) sampled = c >= 1 && ring.holds(c) == c;
+        if (sampled && k >= std::max(P + 1, w) && res_k[static_cast<std::size_t>(P)] < set.periodicity_tolerance &&
             residuals[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(P)] < set.periodicity_tolerance) {
           period_found = P;
           window = w;

@@ -27,6 +27,7 @@ void with_table(const TomlReader& root, std::string_view key, F&& f) {
 void read_simulation(const TomlReader& r, SimulationSettings& s) {
   s.relative_tolerance = r.number_or("relative_tolerance", s.relative_tolerance);
   s.absolute_tolerance = r.number_or("absolute_tolerance", s.absolute_tolerance);
+  s.rate_absolute_tolerance = r.number_or("rate_absolute_tolerance", s.rate_absolute_tolerance);
   s.max_step = r.number_or("max_step", s.max_step);
   s.contact_step = r.number_or("contact_step", s.contact_step);
   s.samples_per_cycle = static_cast<int>(r.integer_or("samples_per_cycle", s.samples_per_cycle));
@@ -137,7 +138,7 @@ RammerParameters read(const toml::table& root_table, const std::string& file) {
 
 const std::vector<std::string>& simulation_setting_keys() {
   static const std::vector<std::string> keys = {
-      "relative_tolerance", "absolute_tolerance", "max_step", "contact_step", "samples_per_cycle",
+      "relative_tolerance", "absolute_tolerance", "rate_absolute_tolerance", "max_step", "contact_step", "samples_per_cycle",
       "min_settle_cycles", "max_settle_cycles", "window_cycles", "periodicity_tolerance", "max_period",
       "max_steps", "max_jump_height", "max_pitch"};
   return keys;

@@ -45,6 +45,7 @@ bool nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 bool SimulationSettings::IsValid(std::string* why) const {
   if (!(relative_tolerance > 0.0 && relative_tolerance < 0.1)) return fail(why, "relative_tolerance must be in (0, 0.1)");
   if (!positive(absolute_tolerance)) return fail(why, "absolute_tolerance must be > 0");
+  if (!nonnegative(rate_absolute_tolerance)) return fail(why, "rate_absolute_tolerance must be >= 0");
   if (!positive(max_step)) return fail(why, "max_step must be > 0");
   if (!(positive(contact_step) && contact_step <= max_step)) return fail(why, "contact_step must be in (0, max_step]");
   if (samples_per_cycle < 32) return fail(why, "samples_per_cycle must be at least 32");

@@ -49,6 +49,7 @@ class Bushing final : public ForceElement {
   int a_, b_;
   Vec2 pa_, pb_;
   BushingProperties p_;
+  Rotation frame_;  // of frame_angle
 };
 
 // A spring-damper between two points: tension = k (L - L0) + c dL/dt + preload.

@@ -24,7 +24,8 @@ namespace solspace::mbs {
 
 struct IntegratorOptions {
   double relative_tolerance = 1e-6;
-  double absolute_tolerance = 1e-8;
+  double absolute_tolerance = 1e-8;      // coordinates (m, rad) and auxiliary states
+  double rate_absolute_tolerance = 0.0;  // coordinate rates (m/s, rad/s); 0: absolute_tolerance
   double initial_step = 1e-5;     // s
   double max_step = 2e-3;         // s
   double min_step = 1e-12;        // s: below this the integration fails

@@ -19,12 +19,23 @@ struct RelativeMotion {
   Rotation rotation;                 // of `angle`: laws fill it, to spare the system a sine and cosine
 };
 
+// Scratch memory, one per Workspace and cache slot, for laws that drive
+// several bodies of one mechanism from the same input (a crank and its
+// rods): the first law evaluated at a time stores what the others reuse.
+struct MotionCache {
+  const void* owner = nullptr;  // the shared part of the laws that filled it
+  double time = 0.0;
+  double values[16] = {};
+};
+
 class MotionLaw {
  public:
   virtual ~MotionLaw() = default;
   // Fills every field of `out`, `rotation` consistent with `angle`. Must not
   // allocate: it is called inside the equations of motion.
   virtual void evaluate(double t, RelativeMotion& out) const = 0;
+  // With a cache slot (Joint::motion_cache); laws without shared work ignore it.
+  virtual void evaluate(double t, RelativeMotion& out, MotionCache& /*cache*/) const { evaluate(t, out); }
 };
 
 // Rotation at a constant rate about the joint point: angle = angle0 + rate * t.

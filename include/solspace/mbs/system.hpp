@@ -67,6 +67,7 @@ struct Joint {
   Vec2 child_point = Vec2::Zero();   // in the child's body frame
   double child_angle = 0.0;
   std::shared_ptr<const MotionLaw> motion;  // prescribed joints only
+  int motion_cache = -1;  // prescribed joints whose laws share work name the same slot (0, 1, ...)
 };
 
 // The kinematic state of one body at one instant.
@@ -173,6 +174,7 @@ struct Workspace {
   CoordinateVector acceleration;  // q''
   CoordinateMatrix factor;        // Cholesky factor of the mass matrix (lower triangle)
   std::vector<RelativeMotion> motions;  // one per body
+  std::vector<MotionCache> motion_caches;
   std::vector<double> aux_scratch;      // auxiliary rates nobody asked for (statics)
 };
 
@@ -230,7 +232,7 @@ class System {
 
  private:
   void joint_motion(int body, double t, std::span<const double> q, std::span<const double> u, bool frozen,
-                    RelativeMotion& m) const;
+                    RelativeMotion& m, Workspace& ws) const;
 
   Vec2 gravity_;
   std::vector<Body> bodies_;
@@ -243,6 +245,7 @@ class System {
   std::vector<int> aux_offsets_;
   int coordinates_ = 0;
   int auxiliary_ = 0;
+  int motion_caches_ = 0;
 };
 
 }  // namespace solspace::mbs

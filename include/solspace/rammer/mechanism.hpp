@@ -35,15 +35,20 @@ class SliderCrankLaw final : public mbs::MotionLaw {
     double omega = 0.0;            // rad/s
     double phase = 0.0;            // rad, crank angle at t = 0
   };
-  SliderCrankLaw(Part part, Geometry geometry);
+  // The three parts of one mechanism share `geometry`; give their joints the
+  // same motion cache slot and they compute the crank's state once per time.
+  SliderCrankLaw(Part part, std::shared_ptr<const Geometry> geometry);
   void evaluate(double t, mbs::RelativeMotion& out) const override;
+  void evaluate(double t, mbs::RelativeMotion& out, mbs::MotionCache& cache) const override;
   // The piston pin's displacement along the axis from its position at crank angle 0.
   double piston_displacement(double t) const;
-  double crank_angle(double t) const { return g_.phase + g_.omega * t; }
+  double crank_angle(double t) const { return g_->phase + g_->omega * t; }
 
  private:
+  void compute(double t, double* v) const;  // the crank and piston-pin state shared by the parts
+  void fill(const double* v, mbs::RelativeMotion& out) const;
   Part part_;
-  Geometry g_;
+  std::shared_ptr<const Geometry> g_;
 };
 
 class OperatorHand final : public mbs::ForceElement {

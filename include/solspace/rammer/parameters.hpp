@@ -56,7 +56,8 @@ std::string to_string(StaticReference r);
 // Numerical settings of the dynamic load case.
 struct SimulationSettings {
   double relative_tolerance = 1e-6;
-  double absolute_tolerance = 1e-8;
+  double absolute_tolerance = 1e-8;       // positions (m, rad) and the operator's states
+  double rate_absolute_tolerance = 0.0;   // velocities (m/s, rad/s); 0: absolute_tolerance
   double max_step = 2e-3;         // s
   double contact_step = 2e-5;     // s
   int samples_per_cycle = 256;    // output sampling of the accelerations (f * 256 = 2957 Hz)
