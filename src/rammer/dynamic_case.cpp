@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -28,8 +27,12 @@ using Section = std::array<double, kSection>;
 constexpr std::size_t kMaxPeriod = 16;
 using Residuals = std::array<double, kMaxPeriod + 1>;  // [P], P = 1..max_period
 
-// Smallest scales for the periodicity test, so that a component that hardly
-// moves does not demand an absurd relative accuracy.
+// The periodicity test measures the change of the Poincare map against the
+// orbit's size: the largest intra-cycle range among the positions and angles
+// (m, rad) for those, and among the rates (m/s, rad/s) for the rates. A
+// component that hardly moves within a cycle (the body's pitch) thus cannot
+// hold the test hostage to integration noise. The floors keep the scales
+// meaningful for an orbit that hardly moves at all.
 constexpr double kPositionFloor = 1e-4;  // m, rad
 constexpr double kRateFloor = 1e-3;      // m/s, rad/s
 
@@ -47,6 +50,8 @@ Section section_of(std::span<const double> y, const Layout& l, double hand_x) {
   return s;
 }
 
+bool is_rate(std::size_t i) { return (i >= 6 && i < 13) || i == 14; }
+
 struct Range {
   Section lo, hi;
   void reset() {
@@ -59,17 +64,20 @@ struct Range {
       hi[i] = std::max(hi[i], s[i]);
     }
   }
+  // The orbit's size for component i's kind.
   double scale(std::size_t i) const {
-    const double floor = (i < 6 || i == 13) ? kPositionFloor : kRateFloor;
-    // The anchor speed is constant within a cycle: measure it against the body's speed swing.
-    const std::size_t j = i == 14 ? 6 : i;
-    return std::max(hi[j] - lo[j], floor);
+    double size = is_rate(i) ? kRateFloor : kPositionFloor;
+    for (std::size_t j = 0; j < kSection; ++j)
+      if (is_rate(j) == is_rate(i)) size = std::max(size, hi[j] - lo[j]);
+    return size;
   }
 };
 
 double residual(const Section& a, const Section& b, const Range& range) {
+  const double position_scale = range.scale(0), rate_scale = range.scale(6);
   double worst = 0.0;
-  for (std::size_t i = 0; i < kSection; ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / range.scale(i));
+  for (std::size_t i = 0; i < kSection; ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i]) / (is_rate(i) ? rate_scale : position_scale));
   return worst;
 }
 
@@ -103,7 +111,10 @@ double soil_force(const RammerAssembly& a, const mbs::Kinematics& kin) {
 }
 
 // What one sampled state gives: the holding point's acceleration in the
-// body frame, the soil force, and the sole's position.
+// body frame, the soil force, and the sole's position. The top module is a
+// free body under its mount, the operator's hand and gravity, so Newton and
+// Euler give its acceleration from the state alone, without solving the
+// whole system's equations of motion.
 struct Sample {
   Vec2 a_local;
   double soil_force = 0.0;
@@ -111,15 +122,29 @@ struct Sample {
   double sole_x = 0.0;
 };
 
-Sample evaluate_sample(const RammerAssembly& a, double t, std::span<const double> y, std::vector<double>& dydt,
-                       mbs::Workspace& ws) {
+Sample evaluate_sample(const RammerAssembly& a, const RammerParameters& p, double t, std::span<const double> y,
+                       std::size_t hand_aux, mbs::Workspace& ws) {
   Sample out;
   const mbs::System& sys = a.system;
-  sys.derivatives(t, y, dydt, ws);
-  const Vec2 acc = sys.point_acceleration(ws, a.top, a.handle_point);
-  out.a_local = ws.kinematics.rotation(a.body).inverse_times(acc);
-  out.soil_force = soil_force(a, ws.kinematics);
-  const Vec2 sole = ws.kinematics.point_position(a.plate, a.sole_center);
+  sys.compute_kinematics(t, y, ws);
+  const mbs::Kinematics& kin = ws.kinematics;
+  const mbs::BodyState& top = kin.body(a.top);
+  const auto& mount = static_cast<const mbs::Bushing&>(*sys.force_elements()[static_cast<std::size_t>(a.mount)]);
+  const auto& hand = static_cast<const OperatorHand&>(*sys.force_elements()[static_cast<std::size_t>(a.hand)]);
+  Vec2 f_mount;
+  double t_mount = 0.0;
+  mount.load_on_b(kin, f_mount, t_mount);
+  const Vec2 f_hand = hand.force(kin, y.subspan(hand_aux, OperatorHand::count));
+  const Vec2 at_mount = kin.point_position(a.top, sys.joint(a.top).child_point) - top.position;
+  const Vec2 lever = top.rotation * a.handle_point;
+  const Vec2 force = f_mount + f_hand + p.top_module.mass * sys.gravity();
+  const double torque = t_mount + mbs::cross(at_mount, f_mount) + mbs::cross(lever, f_hand);
+  const double alpha = torque / p.top_module.inertia;
+  const double w = top.angular_velocity;
+  const Vec2 acc = force / p.top_module.mass + alpha * mbs::perp(lever) - w * w * lever;
+  out.a_local = kin.rotation(a.body).inverse_times(acc);
+  out.soil_force = soil_force(a, kin);
+  const Vec2 sole = kin.point_position(a.plate, a.sole_center);
   out.sole_height = sole.y();
   out.sole_x = sole.x();
   return out;
@@ -132,20 +157,21 @@ class CycleRing {
   CycleRing(int cycles, int per_cycle, std::size_t ny)
       : cycles_(cycles), per_cycle_(per_cycle), ny_(ny),
         data_(static_cast<std::size_t>(cycles) * static_cast<std::size_t>(per_cycle) * ny),
+        samples_(static_cast<std::size_t>(cycles) * static_cast<std::size_t>(per_cycle)),
         peak_(static_cast<std::size_t>(cycles), 0.0) {}
-  std::span<double> slot(int k, int j) {
-    const auto row = static_cast<std::size_t>(((k - 1) % cycles_) * per_cycle_ + (j - 1));
-    return {data_.data() + row * ny_, ny_};
-  }
+  std::span<double> slot(int k, int j) { return {data_.data() + row(k, j) * ny_, ny_}; }
+  Sample& sample(int k, int j) { return samples_[row(k, j)]; }
   double& peak_force(int k) { return peak_[static_cast<std::size_t>((k - 1) % cycles_)]; }
   // Which cycle's samples a slot holds (0: none yet).
   int& holds(int k) { return holds_[static_cast<std::size_t>((k - 1) % cycles_)]; }
   int cycles() const { return cycles_; }
 
  private:
+  std::size_t row(int k, int j) const { return static_cast<std::size_t>(((k - 1) % cycles_) * per_cycle_ + (j - 1)); }
   int cycles_, per_cycle_;
   std::size_t ny_;
   std::vector<double> data_;
+  std::vector<Sample> samples_;
   std::vector<double> peak_;
   std::vector<int> holds_ = std::vector<int>(static_cast<std::size_t>(cycles_), 0);
 };
@@ -291,6 +317,11 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
                                     sole_height, t1);
       return false;
     }
+    if (sole_height < -set.max_jump_height) {
+      monitor_failure = fmt::format("the machine sinks into the soil: the sole is {:.2f} m below it at t = {:.3f} s",
+                                    -sole_height, t1);
+      return false;
+    }
     if (std::abs(y[2]) > max_pitch) {
       monitor_failure =
           fmt::format("the machine tips over: pitch {:.1f} deg at t = {:.3f} s", mbs::rad_to_deg(y[2]), t1);
@@ -323,7 +354,6 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   };
 
   // The time series of the whole run (also for a failed run: it shows why).
-  std::vector<double> dydt(ny);
   mbs::Workspace sws = sys.make_workspace();
   const vibration::WhFilter filter(fs);
   auto build_series = [&] {
@@ -334,7 +364,7 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     for (std::size_t j = 0; j < record_times.size(); ++j) {
       const double t = record_times[j];
       const std::span<const double> y(record_states.data() + j * ny, ny);
-      const Sample smp = evaluate_sample(dyn, t, y, dydt, sws);
+      const Sample smp = evaluate_sample(dyn, p, t, y, layout.hand, sws);
       const mbs::BodyState& top = sws.kinematics.body(dyn.top);
       ts.time.push_back(t);
       ts.crank_angle.push_back(std::fmod(mbs::rad_to_deg(dyn.piston_law->crank_angle(t)), 360.0));
@@ -359,6 +389,27 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     build_series();
     return failed(std::move(reason));
   };
+
+  // a_hv of the `w` cycles ending with cycle c, over their periodic continuation.
+  std::vector<double> wx, wz, scratch;
+  auto window_ahv = [&](int c, int w, double* hwx = nullptr, double* hwz = nullptr) {
+    wx.resize(static_cast<std::size_t>(w * per_cycle));
+    wz.resize(wx.size());
+    for (int cc = c - w + 1; cc <= c; ++cc)
+      for (int j = 1; j <= per_cycle; ++j) {
+        const Sample& smp = ring.sample(cc, j);
+        const auto idx = static_cast<std::size_t>((cc - (c - w + 1)) * per_cycle + j - 1);
+        wx[idx] = smp.a_local.x();
+        wz[idx] = smp.a_local.y();
+      }
+    const double x = weighted_rms_periodic(filter, wx, scratch), z = weighted_rms_periodic(filter, wz, scratch);
+    if (hwx) *hwx = x;
+    if (hwz) *hwz = z;
+    return std::hypot(x, z);
+  };
+  std::vector<std::array<double, kMaxPeriod + 1>> block_ahv;  // [k][P]: a_hv of the window ending with cycle k
+  block_ahv.reserve(expected);
+  block_ahv.emplace_back().fill(std::numeric_limits<double>::quiet_NaN());
 
   int period_found = 0, window = 0;
   for (;;) {
@@ -397,24 +448,45 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     hand[OperatorHand::distance_integral] = 0.0;
     sole_x_prev = sole_x;
     if (auto rs = integ.start(state, true); !rs.ok()) return run_failed("dynamic load case: " + rs.message);
-    if (std::getenv("SOLSPACE_RAMMER_TRACE")) {
-      const Section& a = sections[static_cast<std::size_t>(k)];
-      const Section& b = sections[static_cast<std::size_t>(k - 1)];
-      fmt::print(stderr, "cycle {:3d} res1 {:.2e} |", k, res_k[1]);
-      for (std::size_t i = 0; i < kSection; ++i) fmt::print(stderr, " {:.0e}", std::abs(a[i] - b[i]) / range.scale(i));
-      fmt::print(stderr, "\n");
+
+    // The holding point's accelerations of the cycle just done, and a_hv of
+    // each candidate window that ends with it.
+    if (sampling)
+      for (int j = 1; j <= per_cycle; ++j)
+        ring.sample(k, j) = evaluate_sample(dyn, p, (k - 1) * period + j / fs, ring.slot(k, j), layout.hand, sws);
+    auto& blocks = block_ahv.emplace_back();
+    blocks.fill(std::numeric_limits<double>::quiet_NaN());
+    for (int P = 1; P <= max_period; ++P) {
+      const int w = (window_wanted + P - 1) / P * P;
+      bool sampled = k >= w;
+      for (int c = k - w + 1; c <= k && sampled; ++c) sampled = ring.holds(c) == c;
+      if (sampled) blocks[static_cast<std::size_t>(P)] = window_ahv(k, w);
     }
 
+    // Settled with period P: the jumping repeats (the Poincare map changes by
+    // less than the tolerance per period, at two boundaries in a row) and the
+    // window's a_hv has stopped changing from one period to the next.
     if (k >= set.min_settle_cycles)
       for (int P = 1; P <= max_period && !period_found; ++P) {
-        const int w = (window_wanted + P - 1) / P * P;
-        bool sampled = true;
-        for (int c = k - w + 1; c <= k && sampled; ++c) sampled = c >= 1 && ring.holds(c) == c;
-        if (sampled && k >= std::max(P + 1, w) && res_k[static_cast<std::size_t>(P)] < set.periodicity_tolerance &&
-            residuals[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(P)] < set.periodicity_tolerance) {
-          period_found = P;
-          window = w;
+        const auto up = static_cast<std::size_t>(P);
+        const double now = res_k[up];
+        if (!(now < set.periodicity_tolerance && residuals[static_cast<std::size_t>(k - 1)][up] < set.periodicity_tolerance))
+          continue;
+        if (k <= P) continue;
+        const double a_now = blocks[up], a_before = block_ahv[static_cast<std::size_t>(k - P)][up];
+        if (!(std::abs(a_now - a_before) <= set.ahv_tolerance * a_now)) continue;  // NaN: not sampled yet
+        // A period-1 state approached along a decaying spiral (a complex or
+        // negative multiplier of the map) nearly repeats after P > 1 cycles
+        // too. A true period P > 1 has a one-cycle change well above the
+        // tolerance that no longer decays; a smaller alternation is waited
+        // out (for half the allowed cycles) as an approach to period 1.
+        if (P > 1) {
+          const double one_now = res_k[1], one_before = residuals[static_cast<std::size_t>(k - P)][1];
+          const bool patient = k < set.max_settle_cycles / 2;  // later, take any repeating state
+          if (patient && (one_now < 3.0 * set.periodicity_tolerance || one_now < 0.8 * one_before)) continue;
         }
+        period_found = P;
+        window = (window_wanted + P - 1) / P * P;
       }
     if (period_found) break;
     if (k >= set.max_settle_cycles) {
@@ -435,28 +507,19 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   res.statistics = integ.statistics();
 
   // 3. The window: the last `window` cycles, already periodic.
-  const long total = static_cast<long>(window) * per_cycle;
-  res.window_a_x.resize(static_cast<std::size_t>(total));
-  res.window_a_z.resize(static_cast<std::size_t>(total));
+  res.a_hv = window_ahv(k, window, &res.a_hwx, &res.a_hwz);
+  res.window_a_x = wx;
+  res.window_a_z = wz;
   double jump = 0.0, peak = 0.0;
   for (int c = k - window + 1; c <= k; ++c) {
     peak = std::max(peak, ring.peak_force(c));
     for (int j = 1; j <= per_cycle; ++j) {
-      const double t = (c - 1) * period + j / fs;
-      const Sample smp = evaluate_sample(dyn, t, ring.slot(c, j), dydt, sws);
-      const auto idx = static_cast<std::size_t>((c - (k - window + 1)) * per_cycle + j - 1);
-      res.window_a_x[idx] = smp.a_local.x();
-      res.window_a_z[idx] = smp.a_local.y();
-      peak = std::max(peak, smp.soil_force);
-      jump = std::max(jump, smp.sole_height);
+      peak = std::max(peak, ring.sample(c, j).soil_force);
+      jump = std::max(jump, ring.sample(c, j).sole_height);
     }
   }
   res.jump_height = jump;
   res.peak_soil_force = peak;
-  std::vector<double> scratch;
-  res.a_hwx = weighted_rms_periodic(filter, res.window_a_x, scratch);
-  res.a_hwz = weighted_rms_periodic(filter, res.window_a_z, scratch);
-  res.a_hv = std::sqrt(res.a_hwx * res.a_hwx + res.a_hwz * res.a_hwz);
   res.a_rms_x = rms_of(res.window_a_x);
   res.a_rms_z = rms_of(res.window_a_z);
   if (!std::isfinite(res.a_hv)) return run_failed("the holding point's acceleration is not finite");

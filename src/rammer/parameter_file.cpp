@@ -36,6 +36,7 @@ void read_simulation(const TomlReader& r, SimulationSettings& s) {
   s.window_cycles = static_cast<int>(r.integer_or("window_cycles", s.window_cycles));
   s.periodicity_tolerance = r.number_or("periodicity_tolerance", s.periodicity_tolerance);
   s.max_period = static_cast<int>(r.integer_or("max_period", s.max_period));
+  s.ahv_tolerance = r.number_or("ahv_tolerance", s.ahv_tolerance);
   s.max_steps = static_cast<long>(r.integer_or("max_steps", s.max_steps));
   s.max_jump_height = r.number_or("max_jump_height", s.max_jump_height);
   s.max_pitch = r.number_or("max_pitch", s.max_pitch);
@@ -139,7 +140,7 @@ RammerParameters read(const toml::table& root_table, const std::string& file) {
 const std::vector<std::string>& simulation_setting_keys() {
   static const std::vector<std::string> keys = {
       "relative_tolerance", "absolute_tolerance", "rate_absolute_tolerance", "max_step", "contact_step", "samples_per_cycle",
-      "min_settle_cycles", "max_settle_cycles", "window_cycles", "periodicity_tolerance", "max_period",
+      "min_settle_cycles", "max_settle_cycles", "window_cycles", "periodicity_tolerance", "ahv_tolerance", "max_period",
       "max_steps", "max_jump_height", "max_pitch"};
   return keys;
 }

@@ -55,6 +55,7 @@ bool SimulationSettings::IsValid(std::string* why) const {
   if (!(periodicity_tolerance > 0.0 && periodicity_tolerance < 1.0))
     return fail(why, "periodicity_tolerance must be in (0, 1)");
   if (max_period < 1 || max_period > 16) return fail(why, "max_period must be in 1..16");
+  if (!(ahv_tolerance > 0.0 && ahv_tolerance < 0.1)) return fail(why, "ahv_tolerance must be in (0, 0.1)");
   if (max_steps < 1000) return fail(why, "max_steps must be at least 1000");
   if (!positive(max_jump_height)) return fail(why, "max_jump_height must be > 0");
   if (!(max_pitch > 0.0 && max_pitch < 90.0)) return fail(why, "max_pitch must be in (0, 90) degrees");

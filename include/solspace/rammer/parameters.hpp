@@ -64,7 +64,8 @@ struct SimulationSettings {
   int min_settle_cycles = 3;      // crank cycles always run before the periodicity test
   int max_settle_cycles = 80;     // no periodic state by then: a failed evaluation
   int window_cycles = 2;          // evaluation window (rounded up to whole periods)
-  double periodicity_tolerance = 1e-2;  // Poincare-map change per period, relative to the orbit size
+  double periodicity_tolerance = 1e-3;  // Poincare-map change per period, relative to the orbit size
+  double ahv_tolerance = 1e-3;          // relative change of the window's a_hv from one period to the next
   int max_period = 4;             // periods of 1..max_period crank cycles are recognised
   long max_steps = 500000;        // integrator steps over the whole run
   double max_jump_height = 0.5;   // m: higher means the machine flies off
@@ -90,7 +91,7 @@ struct RammerParameters {
   double origin_height = 0.55;          // m, O above the sole along the main axis
   mbs::Vec2 body_cog{0.0, 0.0};         // m, rammer body centre of gravity
   double crank_center_z = 0.05;         // m, crank shaft on the main axis
-  double crank_radius = 0.0275;         // m, = A of eq. (1)
+  double crank_radius = 0.02527;        // m, = A of eq. (1), calibrated (examples/rammer/model.toml)
   double rod_length = 0.10;             // m, connection rod I, pin to pin
   double rod_cog_fraction = 0.5;        // rod I centre of gravity, from the piston pin towards the crank pin
   double piston_cog_below_pin = 0.19;   // m, connection rod II centre of gravity below its pin
@@ -106,7 +107,7 @@ struct RammerParameters {
   double mount_damping_x = 400.0;       // N s/m
   double mount_damping_z = 400.0;       // N s/m
   double mount_damping_ry = 0.096;      // N m s/deg
-  double mount_pretwist_deg = 0.0;      // deg: the mounts' unstressed shape turns the holding point up by this much
+  double mount_pretwist_deg = 0.491;    // deg: the mounts' unstressed shape turns the holding point up (calibrated)
 
   // Main spring (Table 4)
   double spring_stiffness = 65252.0;    // N/m
