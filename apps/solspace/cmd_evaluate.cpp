@@ -4,6 +4,7 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "solspace/core/classification.hpp"
+#include "solspace/core/json.hpp"
 #include "solspace/models/evaluator.hpp"
 
 namespace solspace::cli {
@@ -26,7 +27,7 @@ int run_evaluate(const EvaluateOptions& o) {
   const EvaluationBatch r = ev.evaluate_one(x);
   const ClassifiedBatch c = classify(p, r);
   if (o.json) {
-    fmt::print("{}\n", design_json(p, x, r, c, 0).dump(2));
+    fmt::print("{}\n", evaluated_design_json(p, x, r, c, 0).dump(2));
     return 0;
   }
   fmt::print("problem: {}\ndesign: {}{}\n\n", p.name, o.design, o.set.empty() ? "" : " (modified with --set)");

@@ -72,28 +72,6 @@ std::string text_table(const std::vector<std::string>& header, const std::vector
   return out;
 }
 
-nlohmann::ordered_json design_json(const Problem& problem, std::span<const double> design, const EvaluationBatch& r,
-                                   const ClassifiedBatch& c, std::size_t i) {
-  using json = nlohmann::ordered_json;
-  json j;
-  j["design"] = json::object();
-  for (std::size_t v = 0; v < problem.variables.size(); ++v) j["design"][problem.variables[v].name] = design[v];
-  const bool ok = r.ok(i);
-  j["qoi"] = json::object();
-  for (std::size_t q = 0; q < problem.qois.size(); ++q)
-    j["qoi"][problem.qois[q].name] = ok ? json(r.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(q))) : json(nullptr);
-  j["margins"] = json::object();
-  for (std::size_t k = 0; k < problem.requirements.size(); ++k)
-    j["margins"][problem.requirements[k].id] =
-        ok ? json(c.margins(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k))) : json(nullptr);
-  j["good"] = c.good(i);
-  j["violated"] = json::array();
-  for (auto k : c.violated(i)) j["violated"].push_back(problem.requirements[k].qoi);
-  j["status"] = ok ? "ok" : "failed";
-  j["error"] = r.errors[i];
-  return j;
-}
-
 namespace {
 bool g_progress_shown = false;
 }

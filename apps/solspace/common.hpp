@@ -24,10 +24,6 @@ std::vector<double> select_design(const Problem& problem, const std::string& des
 std::string text_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
 std::string fmt_num(double v, int significant = 6);
 
-// One evaluated design as the `evaluate --json` object.
-nlohmann::ordered_json design_json(const Problem& problem, std::span<const double> design, const EvaluationBatch& r,
-                           const ClassifiedBatch& c, std::size_t i);
-
 // A progress callback that prints "done/total, ETA" to stderr on long runs.
 ProgressCallback progress_printer(std::string label);
 void end_progress();

@@ -76,9 +76,9 @@ std::uint64_t owen_scramble(std::uint64_t v, std::uint64_t dim_seed) {
 }
 
 Matrix sobol(std::size_t d, std::size_t n, std::uint64_t seed, SamplingMethod method) {
-  using Table = boost::random::detail::qrng_tables::sobol;
-  if (d > Table::max_dimension)
-    throw std::invalid_argument(fmt::format("Sobol: at most {} dimensions", Table::max_dimension));
+  // A copy: boost declares the limit without a definition, so it must not be bound to a reference.
+  constexpr std::size_t max_dims = boost::random::detail::qrng_tables::sobol::max_dimension;
+  if (d > max_dims) throw std::invalid_argument(fmt::format("Sobol: at most {} dimensions", max_dims));
   boost::random::sobol eng(d);
   // boost's first vector is the second Sobol' point; the point 0 is the first.
   // The scrambled variants keep point 0 (scrambled) so that n = 2^m points form a (t,m,d)-net.

@@ -12,12 +12,17 @@
 //   ThreadSafety thread_safety() const;   // default: ThreadSafety::basic
 //   std::string name() const;             // default: "model"
 //   std::size_t preferred_batch_size() const;  // default: 1024
+//   TimeSeries time_series(std::span<const double> design) const;
+//        // dynamic models: the simulated signals of one design, for
+//        // `solspace simulate` and the report's time plots
 //
 // An exception thrown by evaluate() fails the designs of that call; the
 // Evaluator then retries them one by one so that only the culprit fails.
 #include <concepts>
 #include <cstddef>
 #include <memory>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -36,7 +41,18 @@ namespace solspace {
 enum class ThreadSafety { none, basic, constant };
 std::string to_string(ThreadSafety t);
 
+// Signals of one simulated design: columns[0] is time in s; every column has
+// the same length.
+struct TimeSeries {
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+  std::vector<std::vector<double>> columns;
+  std::string note;  // e.g. the steady-state window used for the QoIs
+};
+
 namespace detail {
+template <typename T>
+concept HasTimeSeries = requires(const T& t, std::span<const double> x) { { t.time_series(x) } -> std::convertible_to<TimeSeries>; };
 template <typename T>
 concept HasThreadSafety = requires(const T& t) { { t.thread_safety() } -> std::convertible_to<ThreadSafety>; };
 template <typename T>
@@ -64,6 +80,9 @@ class Model {
   ThreadSafety thread_safety() const { return impl_->thread_safety(); }
   std::string name() const { return impl_->name(); }
   std::size_t preferred_batch_size() const { return impl_->preferred_batch_size(); }
+  bool has_time_series() const { return impl_->has_time_series(); }
+  // Throws std::logic_error when the model does not simulate over time.
+  TimeSeries time_series(std::span<const double> design) const { return impl_->time_series(design); }
 
   // Evaluates a batch on the calling thread. Use Evaluator for parallel work.
   EvaluationBatch evaluate(const Matrix& designs) const;
@@ -87,6 +106,8 @@ class Model {
     virtual ThreadSafety thread_safety() const = 0;
     virtual std::string name() const = 0;
     virtual std::size_t preferred_batch_size() const = 0;
+    virtual bool has_time_series() const = 0;
+    virtual TimeSeries time_series(std::span<const double> design) const = 0;
     virtual std::shared_ptr<Concept> clone() const = 0;
   };
   template <typename T>
@@ -105,6 +126,11 @@ class Model {
     std::size_t preferred_batch_size() const override {
       if constexpr (detail::HasBatchSize<T>) return value.preferred_batch_size();
       else return 1024;
+    }
+    bool has_time_series() const override { return detail::HasTimeSeries<T>; }
+    TimeSeries time_series(std::span<const double> design) const override {
+      if constexpr (detail::HasTimeSeries<T>) return value.time_series(design);
+      else throw std::logic_error(name() + " model has no time series");
     }
     std::shared_ptr<Concept> clone() const override { return std::make_shared<Holder<T>>(value); }
     T value;
