@@ -3,6 +3,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "solspace/workflow/workflow.hpp"
 
 namespace solspace::cli {
 namespace {
@@ -40,6 +41,12 @@ int run_check(const std::string& path) {
     std::string cs;
     for (const auto& [k, v] : p.constants) cs += (cs.empty() ? "" : ", ") + fmt::format("{} = {}", k, v);
     fmt::print("constants: {}\n", cs);
+  }
+  if (workflow::has_workflow(p)) {
+    const auto wf = workflow::parse_workflow(lp);
+    std::string steps;
+    for (const auto& s : wf.steps) steps += (steps.empty() ? "" : ", ") + (s.name == s.kind ? s.kind : s.name + " (" + s.kind + ")");
+    fmt::print("workflow (seed {}): {}\n", wf.seed, steps);
   }
   for (const auto& w : lp.warnings) fmt::print("warning: {}\n", w);
   return 0;

@@ -1,0 +1,76 @@
+#pragma once
+// `solspace run`: the steps a problem file's [workflow] lists, each with its
+// settings, run in order. Each step writes its data to its own folder of
+// OUTDIR (CSV and JSON) before the next one starts, and records itself in
+// OUTDIR/run.json; `--resume` reuses every finished step whose settings,
+// problem file and seed are unchanged. Each step's seed is derived from the
+// workflow seed and the step's name, and each step reads what it needs from
+// the files of earlier steps, so a resumed run gives the same results as an
+// uninterrupted one.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "solspace/core/json.hpp"
+#include "solspace/models/evaluator.hpp"
+#include "solspace/problem/load.hpp"
+
+namespace solspace::workflow {
+
+struct StepSpec {
+  std::string kind;      // "evaluate", "sample", "box", ...
+  std::string name;      // unique; the folder is NN-name
+  const toml::table* settings = nullptr;  // the [[workflow.step]] table
+  std::string settings_text;              // canonical text, for the resume hash
+};
+
+struct WorkflowSpec {
+  std::uint64_t seed = 1;
+  std::vector<StepSpec> steps;
+  const toml::table* report = nullptr;  // [workflow.report], may be null
+};
+
+// Parses and checks [workflow] (every step's settings included) without
+// running anything. Throws InputError naming the file, line and field.
+WorkflowSpec parse_workflow(const LoadedProblem& problem);
+bool has_workflow(const Problem& problem);
+
+// The step kinds, with their description, for --help and messages.
+std::vector<std::pair<std::string, std::string>> step_kinds();
+
+struct RunOptions {
+  std::filesystem::path outdir;
+  std::optional<std::uint64_t> seed;  // overrides [workflow] seed
+  bool resume = false;
+  unsigned threads = 0;
+  bool quiet = false;
+  std::function<void(const std::string&)> log;  // progress and step lines; default: stderr
+  ProgressCallback progress;                     // evaluation progress on long steps
+};
+
+struct StepReport {
+  std::string name;
+  std::string kind;
+  std::string status;  // "done", "reused", "failed"
+  double wall_s = 0.0;
+  std::size_t evaluations = 0;
+  std::string message;
+};
+
+struct RunSummary {
+  std::vector<StepReport> steps;
+  std::filesystem::path report;  // report.html, when written
+  double wall_s = 0.0;
+  bool ok = true;
+};
+
+// Runs the workflow. A failing step stops the run with a RuntimeError whose
+// message names the step; everything written before stays.
+RunSummary run_workflow(const LoadedProblem& problem, const RunOptions& options);
+
+}  // namespace solspace::workflow

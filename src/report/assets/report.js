@@ -1,0 +1,375 @@
+// solspace report page. Reads the JSON embedded in #solspace-data (written by
+// `solspace run` / `solspace report`) and draws tables and Plotly charts.
+// No network access: Plotly is embedded in the same page.
+(function () {
+  "use strict";
+
+  const data = JSON.parse(document.getElementById("solspace-data").textContent);
+  const problem = data.problem;
+  const vars = problem.variables;
+  const app = document.getElementById("app");
+
+  // ---------- small helpers ----------
+  function el(tag, attrs, ...children) {
+    const e = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs || {})) {
+      if (k === "class") e.className = v;
+      else if (k === "html") e.innerHTML = v;
+      else e.setAttribute(k, v);
+    }
+    for (const c of children.flat()) {
+      if (c === null || c === undefined) continue;
+      e.appendChild(typeof c === "string" || typeof c === "number" ? document.createTextNode(String(c)) : c);
+    }
+    return e;
+  }
+  function num(v, digits) {
+    if (v === null || v === undefined || Number.isNaN(v)) return "–";
+    if (typeof v !== "number") return String(v);
+    if (v === 0) return "0";
+    const a = Math.abs(v);
+    if (a >= 1e6 || a < 1e-3) return v.toExponential((digits || 4) - 1);
+    return Number(v.toPrecision(digits || 4)).toString();
+  }
+  function pct(v, digits) { return v === null || v === undefined ? "–" : (100 * v).toFixed(digits === undefined ? 1 : digits) + " %"; }
+  function table(headers, rows, numericCols) {
+    const numeric = new Set(numericCols || []);
+    return el("table", {},
+      el("thead", {}, el("tr", {}, headers.map((h, i) => el("th", numeric.has(i) ? { class: "num" } : {}, h)))),
+      el("tbody", {}, rows.map(r => el("tr", {}, r.map((c, i) => {
+        if (c instanceof Node) return el("td", numeric.has(i) ? { class: "num" } : {}, c);
+        return el("td", numeric.has(i) ? { class: "num" } : {}, c === null || c === undefined ? "–" : String(c));
+      })))));
+  }
+  function mark(ok) { return el("span", { class: ok ? "pass" : "fail" }, ok ? "✔ pass" : "✘ fail"); }
+  function unitOf(name) {
+    const v = vars.find(x => x.name === name);
+    if (v) return v.unit;
+    const q = problem.qois.find(x => x.name === name);
+    return q ? q.unit : "";
+  }
+  function label(name) { const u = unitOf(name); return u ? `${name} [${u}]` : name; }
+  function stepsOf(kind) { return data.steps.filter(s => s.kind === kind && s.status !== "failed"); }
+  function lastStep(kind) { const s = stepsOf(kind); return s.length ? s[s.length - 1] : null; }
+  const sections = [];
+  function section(id, title, ...content) {
+    sections.push([id, title]);
+    return el("section", { id }, el("h2", {}, title), ...content);
+  }
+
+  // WebGL keeps thousands of points smooth; fall back to SVG where it is missing.
+  const webgl = (() => {
+    try { const c = document.createElement("canvas"); return !!(c.getContext("webgl") || c.getContext("experimental-webgl")); }
+    catch (e) { return false; }
+  })();
+  const scatterType = webgl ? "scattergl" : "scatter";
+
+  const svgButton = {
+    name: "Download as SVG",
+    icon: Plotly.Icons.camera,
+    click: gd => Plotly.downloadImage(gd, { format: "svg", filename: gd.id || "solspace-plot" }),
+  };
+  const plotConfig = { responsive: true, displaylogo: false, modeBarButtonsToAdd: [svgButton],
+                       toImageButtonOptions: { format: "png", scale: 2 } };
+  const plots = [];
+  function plot(id, traces, layout, cls) {
+    const div = el("div", { id, class: "plot" + (cls ? " " + cls : "") });
+    plots.push([div, traces, Object.assign({ margin: { l: 70, r: 20, t: 36, b: 56 }, hovermode: "closest",
+                                             legend: { orientation: "h", y: -0.2 } }, layout)]);
+    return div;
+  }
+
+  // ---------- classes of sampled designs ----------
+  // good, failed, or bad labelled by the requirement groups it violates.
+  const groupOfQoi = {};
+  for (const r of problem.requirements) groupOfQoi[r.qoi] = r.group;
+  const groups = [...new Set(problem.requirements.map(r => r.group))];
+  const palette = ["#d62728", "#1f77b4", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"];
+  const classColor = { good: "#2ca02c", failed: "#7f7f7f" };
+  groups.forEach((g, i) => { classColor["violates " + g] = palette[i % palette.length]; });
+  const multiColor = "#6b3fa0";
+  function classOf(good, violated, status) {
+    if (status === "failed") return "failed";
+    if (good === 1 || good === true) return "good";
+    const gs = [...new Set(String(violated || "").split(";").filter(Boolean).map(q => groupOfQoi[q] || q))];
+    gs.sort((a, b) => groups.indexOf(a) - groups.indexOf(b));
+    return "violates " + gs.join(" & ");
+  }
+  function colorOf(cls) { return classColor[cls] || multiColor; }
+
+  // ---------- header ----------
+  const run = data.run;
+  const totalEvals = run.steps.reduce((a, s) => a + (s.evaluations || 0), 0);
+  app.appendChild(el("header", { class: "top" },
+    el("h1", {}, data.title),
+    el("div", { class: "sub" },
+      `${problem.name} · ${problem.source} · solspace ${run.solspace_version} · seed ${run.seed} · ` +
+      `${totalEvals.toLocaleString("en")} evaluations · ${num(run.wall_s || 0, 3)} s`)));
+  const nav = el("nav", { class: "toc" });
+  app.appendChild(nav);
+  const main = el("main", {});
+  app.appendChild(main);
+
+  // ---------- problem ----------
+  main.appendChild(section("problem", "Problem",
+    problem.description ? el("p", {}, problem.description) : null,
+    el("h3", {}, "Design variables"),
+    table(["variable", "unit", "lower", "upper", "reference", "description"],
+      vars.map(v => [v.name, v.unit, num(v.lower), num(v.upper), num(v.reference), v.description]), [2, 3, 4]),
+    el("h3", {}, "Requirements"),
+    table(["id", "requirement", "unit", "group"],
+      problem.requirements.map(r => [r.id, r.text, unitOf(r.qoi), r.group]))));
+
+  // ---------- named designs ----------
+  const evalStep = lastStep("evaluate");
+  if (evalStep && evalStep.files["designs.json"]) {
+    const list = evalStep.files["designs.json"];
+    main.appendChild(section("designs", "Named designs",
+      designTable(list)));
+  }
+
+  function designTable(list) {
+    const headers = ["design", ...vars.map(v => v.name), ...problem.qois.map(q => q.name), "result"];
+    const rows = list.map(d => [d.name, ...vars.map(v => num(d.design[v.name])),
+      ...problem.qois.map(q => num(d.qoi[q.name])),
+      d.status === "failed" ? el("span", { class: "fail" }, "failed: " + d.error) :
+        d.good ? el("span", { class: "pass" }, "good") : el("span", { class: "fail" }, "violates " + d.violated.join(", "))]);
+    const numeric = [];
+    for (let i = 1; i < headers.length - 1; i++) numeric.push(i);
+    return table(headers, rows, numeric);
+  }
+
+  // ---------- boxes ----------
+  const boxStep = lastStep("box");
+  const boxFile = boxStep ? boxStep.files["box.json"] : null;
+  function boxRanges(vj) { return vars.map(v => vj && vj[v.name] ? [vj[v.name].lower, vj[v.name].upper] : [v.lower, v.upper]); }
+  const solBox = boxFile ? { name: "solspace", ranges: boxRanges(boxFile.variables), style: { color: "#111", width: 2.5, dash: "solid" } } : null;
+  const boxStyles = [{ color: "#e07b00", dash: "dash" }, { color: "#7b2cbf", dash: "dot" }, { color: "#00838f", dash: "dashdot" }];
+  const compareBoxes = problem.boxes.map((b, i) => ({ name: b.name, ranges: boxRanges(b.variables),
+    style: Object.assign({ width: 2 }, boxStyles[i % boxStyles.length]) }));
+  const allBoxes = (solBox ? [solBox] : []).concat(compareBoxes);
+
+  // ---------- solution-space projections ----------
+  const sampleStep = lastStep("sample");
+  if (sampleStep && sampleStep.files["samples.csv"]) {
+    const cols = sampleStep.files["samples.csv"].columns;
+    const n = sampleStep.files["samples.csv"].rows;
+    const classes = [];
+    for (let i = 0; i < n; i++) classes.push(classOf(cols.good[i], cols.violated[i], cols.status[i]));
+    const order = ["good", ...groups.map(g => "violates " + g)];
+    const present = [...new Set(classes)].sort((a, b) => {
+      const ia = order.indexOf(a), ib = order.indexOf(b);
+      return (ia < 0 ? 90 : ia) - (ib < 0 ? 90 : ib) || a.localeCompare(b);
+    });
+    const hover = [];
+    for (let i = 0; i < n; i++) {
+      const lines = [`<b>design ${cols.id[i]}</b> (${classes[i]})`];
+      for (const v of vars) lines.push(`${v.name} = ${num(cols[v.name][i], 5)} ${v.unit}`);
+      for (const q of problem.qois) if (cols[q.name]) lines.push(`${q.name} = ${num(cols[q.name][i], 4)} ${q.unit}`);
+      hover.push(lines.join("<br>"));
+    }
+    const grid = el("div", { class: "grid" });
+    data.pairs.forEach(([xi, yi], k) => {
+      const xv = vars[xi], yv = vars[yi];
+      const traces = present.map(cls => {
+        const idx = [];
+        for (let i = 0; i < n; i++) if (classes[i] === cls) idx.push(i);
+        return { type: scatterType, mode: "markers", name: cls, x: idx.map(i => cols[xv.name][i]), y: idx.map(i => cols[yv.name][i]),
+                 text: idx.map(i => hover[i]), hovertemplate: "%{text}<extra></extra>",
+                 marker: { size: 4, color: colorOf(cls), opacity: cls === "good" ? 0.8 : 0.55 }, legendgroup: cls, showlegend: k === 0 };
+      });
+      const designs = problem.designs.filter(d => d.name !== "");
+      traces.push({ type: "scatter", mode: "markers+text", name: "named designs", x: designs.map(d => d.values[xv.name]),
+                    y: designs.map(d => d.values[yv.name]), text: designs.map(d => d.name), textposition: "top right",
+                    marker: { size: 9, color: "#000", symbol: "diamond-open", line: { width: 2 } },
+                    hovertemplate: "%{text}<br>" + xv.name + " = %{x}<br>" + yv.name + " = %{y}<extra></extra>",
+                    legendgroup: "named", showlegend: k === 0 });
+      const shapes = allBoxes.map(b => ({ type: "rect", xref: "x", yref: "y", x0: b.ranges[xi][0], x1: b.ranges[xi][1],
+                                          y0: b.ranges[yi][0], y1: b.ranges[yi][1], line: b.style, name: b.name,
+                                          fillcolor: "rgba(0,0,0,0)" }));
+      const annotations = allBoxes.map(b => ({ x: b.ranges[xi][1], y: b.ranges[yi][1], xref: "x", yref: "y", text: b.name,
+                                               showarrow: false, xanchor: "right", yanchor: "bottom",
+                                               font: { size: 11, color: b.style.color } }));
+      grid.appendChild(plot(`projection-${xv.name}-${yv.name}`, traces, {
+        title: { text: `${yv.name} over ${xv.name}`, font: { size: 14 } },
+        xaxis: { title: { text: label(xv.name) }, range: [xv.lower, xv.upper] },
+        yaxis: { title: { text: label(yv.name) }, range: [yv.lower, yv.upper] }, shapes, annotations }));
+    });
+    const legend = el("p", { class: "legend-note" },
+      `${n.toLocaleString("en")} sampled designs (${sampleStep.summary.method}, seed ${sampleStep.summary.seed}): ` +
+      `${sampleStep.summary.good} good, ${sampleStep.summary.bad} bad, ${sampleStep.summary.failed} failed. ` +
+      `Boxes: ${allBoxes.map(b => b.name + (b === solBox ? " (computed, solid)" : " (given, dashed)")).join(", ") || "none"}. ` +
+      `Each plot is a projection: a point is one 9-D design seen from two of its variables, so good and bad points overlap; ` +
+      `the box is the same in every plot.`.replace("9-D", `${vars.length}-D`));
+    main.appendChild(section("solution-space", "Solution-space projections", legend, grid));
+  }
+
+  // ---------- component requirements (Table 6) ----------
+  if (boxFile) {
+    const rows = vars.map((v, i) => {
+      const r = solBox.ranges[i];
+      const row = [v.name, v.unit, num(r[0], 4), num(r[1], 4), pct((r[1] - r[0]) / (v.upper - v.lower))];
+      for (const b of compareBoxes) {
+        const c = b.ranges[i];
+        row.push(`${num(c[0], 4)} … ${num(c[1], 4)}`, pct((c[1] - c[0]) / (v.upper - v.lower)));
+      }
+      return row;
+    });
+    const headers = ["variable", "unit", "lower limit", "upper limit", "width (% of range)"];
+    for (const b of compareBoxes) headers.push(`${b.name}: range`, `${b.name}: width`);
+    main.appendChild(section("requirements", "Component requirements",
+      el("p", { class: "note" }, "The solution box as independent component requirements: every design with each variable in its range meets every system requirement. Widths are a share of each variable's design-space range."),
+      table(headers, rows, [2, 3, 4])));
+  }
+
+  // ---------- box history and statements ----------
+  if (boxFile) {
+    const h = boxFile.history || [];
+    const it = h.map(x => x.iteration);
+    const phaseOf = h.map(x => x.phase);
+    const traces = [
+      { type: "scatter", mode: "lines+markers", name: "volume fraction", x: it, y: h.map(x => x.volume_fraction),
+        text: phaseOf, hovertemplate: "iteration %{x} (%{text})<br>volume fraction %{y:.3g}<extra></extra>" },
+      { type: "scatter", mode: "lines+markers", name: "good fraction", x: it, y: h.map(x => x.good_fraction), yaxis: "y2",
+        text: phaseOf, hovertemplate: "iteration %{x} (%{text})<br>good fraction %{y:.3f}<extra></extra>" },
+    ];
+    const content = [plot("box-history", traces, {
+      title: { text: "Box optimisation history", font: { size: 14 } },
+      xaxis: { title: { text: "iteration" } }, yaxis: { title: { text: "volume fraction" }, type: "log" },
+      yaxis2: { title: { text: "good fraction of the iteration's samples" }, overlaying: "y", side: "right", range: [0, 1.05] } }, "wide")];
+    content.push(boxStatement(boxFile, "Box computation"));
+    for (const v of stepsOf("verify")) {
+      const f = v.files["verify.json"];
+      if (f) content.push(verificationStatement(f, "Independent verification of the computed box"));
+    }
+    main.appendChild(section("box", "Solution box: computation and verification", ...content));
+  }
+
+  function boxStatement(b, title) {
+    const p = b.purity || {};
+    const w = b.worst_case || {};
+    const ok = !w.violates;
+    const lines = [el("b", {}, title + ": "),
+      `mode ${b.mode}, ${(b.evaluations || 0).toLocaleString("en")} evaluations; volume ${pct(b.volume_fraction, 3)} of the design space. `,
+      p.samples !== undefined ? `Sampled purity: ${p.good} of ${p.samples} fresh samples good; P(purity ≥ ${p.target}) at ${pct(p.confidence, 0)} confidence: lower bound ${num(p.lower_bound, 4)}. ` : "",
+      w.evaluations !== undefined ? (w.violates ? `Worst-case search (${w.evaluations} evaluations) found a violating design.` :
+        `Worst-case search (${w.evaluations} evaluations) found no violation.`) : ""];
+    if (b.retained_solution_space !== undefined) lines.push(` Retained solution space: ${pct(b.retained_solution_space)} of the good designs lie in the box.`);
+    return el("div", { class: "statement " + (ok ? "good" : "bad") }, ...lines);
+  }
+  function verificationStatement(v, title) {
+    const ok = !v.violates;
+    const parts = [el("b", {}, title + ": ")];
+    if (v.samples !== undefined) parts.push(`${v.good} of ${v.samples} fresh samples good (${pct(v.good / Math.max(1, v.samples), 2)}); one-sided lower bound ${num(v.lower_bound, 4)} at ${pct(v.confidence, 0)} confidence. `);
+    if (v.worst_case) {
+      const w = v.worst_case;
+      const m = Object.entries(w.margins || {}).map(([k, x]) => `${k}: ${num(x, 3)}`).join(", ");
+      parts.push(w.violates ? `Worst case VIOLATES the requirements (margins ${m}).` : `Worst case found: margins ${m} — no violation.`);
+    }
+    if (v.failing_requirements && Object.keys(v.failing_requirements).length)
+      parts.push(" Failing samples per requirement: " + Object.entries(v.failing_requirements).map(([k, x]) => `${k}: ${x}`).join(", ") + ".");
+    return el("div", { class: "statement " + (ok ? "good" : "bad") }, ...parts);
+  }
+
+  // ---------- given boxes verified on the model ----------
+  const vb = lastStep("verify-boxes");
+  if (vb && vb.files["boxes.json"]) {
+    main.appendChild(section("given-boxes", "Given boxes, verified on the model",
+      ...vb.files["boxes.json"].map(b => verificationStatement(b, `Box '${b.name}'`))));
+  }
+
+  // ---------- sweeps (Figure 12 style) ----------
+  const sweeps = stepsOf("sweep");
+  if (sweeps.length) {
+    const content = [];
+    for (const s of sweeps) {
+      const f = s.files["sweep.csv"];
+      if (!f) continue;
+      const cols = f.columns;
+      const variable = s.summary.variable;
+      const grid = el("div", { class: "grid" });
+      for (const q of s.summary.qois) {
+        const traces = s.summary.designs.map((d, k) => {
+          const idx = cols.design.map((x, i) => x === d ? i : -1).filter(i => i >= 0);
+          return { type: "scatter", mode: "lines+markers", name: d, x: idx.map(i => cols[variable][i]), y: idx.map(i => cols[q][i]),
+                   line: { color: palette[k % palette.length] }, marker: { size: 5 },
+                   hovertemplate: `${d}<br>${variable} = %{x}<br>${q} = %{y:.4g}<extra></extra>` };
+        });
+        const limits = problem.requirements.filter(r => r.qoi === q);
+        const shapes = [];
+        for (const r of limits) for (const lim of [r.min, r.max]) if (lim !== null && lim !== undefined)
+          shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, y0: lim, y1: lim, line: { color: "#c0392b", dash: "dash", width: 1.5 } });
+        grid.appendChild(plot(`sweep-${s.name}-${q}`, traces, {
+          title: { text: `${q} over ${variable}`, font: { size: 14 } }, xaxis: { title: { text: label(variable) } },
+          yaxis: { title: { text: label(q) } }, shapes }));
+      }
+      content.push(el("h3", {}, `Sweep '${s.name}': ${variable} at ${s.summary.designs.join(", ")}`), grid);
+    }
+    main.appendChild(section("sweeps", "Sensitivity sweeps", ...content));
+  }
+
+  // ---------- time series (Figure 9 style) ----------
+  if (data.time_series && data.time_series.length) {
+    const content = [];
+    for (const ts of data.time_series) {
+      const t = ts.columns[ts.names[0]];
+      let i0 = 0, i1 = t.length;
+      if (ts.window) {
+        i0 = t.findIndex(x => x >= ts.window[0]);
+        i1 = t.findIndex(x => x > ts.window[1]);
+        if (i0 < 0) i0 = 0;
+        if (i1 < 0) i1 = t.length;
+      }
+      const tt = t.slice(i0, i1);
+      const accel = ts.names.filter((n, k) => k > 0 && /(^|_)a/.test(n) && (ts.units[k] || "").includes("s^2"));
+      const grid = el("div", { class: "grid" });
+      for (const axis of ["x", "z", "y"]) {
+        const names = accel.filter(n => new RegExp(`(^|_)a_?(w_?)?${axis}|a${axis}`).test(n));
+        if (!names.length) continue;
+        const traces = names.map(n => ({ type: "scatter", mode: "lines", name: n, x: tt, y: ts.columns[n].slice(i0, i1),
+                                          line: { width: /w/.test(n.replace(/^a/, "")) ? 2 : 1.2 } }));
+        grid.appendChild(plot(`timeseries-${ts.design}-${axis}`, traces, {
+          title: { text: `${ts.design}: holding-point acceleration, ${axis}`, font: { size: 14 } },
+          xaxis: { title: { text: "time [s]" } }, yaxis: { title: { text: "acceleration [m/s²]" } } }, "wide"));
+      }
+      content.push(el("h3", {}, `Design '${ts.design}'`), ts.note ? el("p", { class: "note" }, ts.note) : null, grid);
+    }
+    main.appendChild(section("time-series", "Time series", ...content));
+  }
+
+  // ---------- validation (Table 13 style) ----------
+  const val = lastStep("validate");
+  if (val && val.files["validation.json"]) {
+    const list = val.files["validation.json"];
+    const rows = [];
+    for (const r of problem.requirements) {
+      const limit = [r.min !== null ? `≥ ${num(r.min)}` : null, r.max !== null ? `≤ ${num(r.max)}` : null].filter(Boolean).join(", ");
+      const row = [r.id, r.qoi, unitOf(r.qoi), limit];
+      for (const d of list) {
+        const v = d.qoi[r.qoi];
+        const m = d.margins[r.id];
+        row.push(d.status === "failed" ? el("span", { class: "fail" }, "failed") :
+          el("span", {}, num(v, 4) + " ", mark(m !== null && m >= 0)));
+      }
+      rows.push(row);
+    }
+    rows.push(["all", "", "", "", ...list.map(d => d.status === "failed" ? el("span", { class: "fail" }, "failed: " + d.error) : mark(d.good))]);
+    main.appendChild(section("validation", "System validation",
+      table(["requirement", "QoI", "unit", "limit", ...list.map(d => d.name)], rows),
+      el("h3", {}, "Validated designs"), designTable(list)));
+  }
+
+  // ---------- run facts ----------
+  main.appendChild(section("run", "Run facts",
+    table(["step", "kind", "status", "evaluations", "wall time [s]"],
+      run.steps.map(s => [s.name, s.kind, s.status, (s.evaluations || 0).toLocaleString("en"), num(s.wall_s || 0, 3)]), [3, 4]),
+    el("p", { class: "note" }, `solspace ${run.solspace_version}; problem file ${run.problem_file} (hash ${run.problem_hash}); ` +
+      `seed ${run.seed}; ${run.threads} threads; started ${run.started}${run.finished ? ", finished " + run.finished : ""}. ` +
+      `Charts: ${webgl ? "WebGL" : "SVG"} rendering; use the camera icons to save PNG or SVG.`)));
+
+  // ---------- table of contents and drawing ----------
+  for (const [id, title] of sections) nav.appendChild(el("a", { href: "#" + id }, title));
+  for (const [div, traces, layout] of plots) Plotly.newPlot(div, traces, layout, plotConfig);
+  document.body.setAttribute("data-plots", String(plots.length));
+  document.body.setAttribute("data-ready", "1");
+})();

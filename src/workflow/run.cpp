@@ -1,0 +1,189 @@
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "solspace/core/error.hpp"
+#include "solspace/core/files.hpp"
+#include "solspace/report/report.hpp"
+#include "solspace/sampling/sampling.hpp"
+#include "step.hpp"
+
+#ifndef SOLSPACE_VERSION
+#define SOLSPACE_VERSION "0.1.0"
+#endif
+
+namespace solspace::workflow {
+namespace fs = std::filesystem;
+
+const FinishedStep* StepContext::find_latest(const std::string& kind) const {
+  for (auto it = earlier.rbegin(); it != earlier.rend(); ++it)
+    if (it->kind == kind) return &*it;
+  return nullptr;
+}
+
+const FinishedStep& StepContext::latest(const std::string& kind) const {
+  if (const FinishedStep* s = find_latest(kind)) return *s;
+  throw RuntimeError(fmt::format("step '{}' needs an earlier '{}' step", spec.name, kind));
+}
+
+namespace {
+
+std::uint64_t fnv1a(std::string_view text, std::uint64_t h = 1469598103934665603ULL) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+std::string hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+std::string now_iso() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string problem_text(const Problem& p) {
+  if (!p.source.empty() && fs::exists(p.source)) return read_file(p.source);
+  std::ostringstream ss;
+  ss << p.document->root;
+  return ss.str();
+}
+
+Json read_manifest(const fs::path& outdir) {
+  const fs::path m = outdir / "run.json";
+  if (!fs::exists(m)) return Json();
+  try {
+    return Json::parse(read_file(m));
+  } catch (const Json::exception&) {
+    return Json();  // unreadable: nothing to reuse
+  }
+}
+
+}  // namespace
+
+RunSummary run_workflow(const LoadedProblem& loaded, const RunOptions& options) {
+  const auto t_run = std::chrono::steady_clock::now();
+  const Problem& problem = loaded.problem;
+  const WorkflowSpec spec = parse_workflow(loaded);
+  const std::uint64_t seed = options.seed.value_or(spec.seed);
+  auto log = options.log ? options.log : [](const std::string& s) { fmt::print(stderr, "{}\n", s); };
+  const fs::path outdir = options.outdir;
+  fs::create_directories(outdir);
+
+  const Json previous = options.resume ? read_manifest(outdir) : Json();
+  const std::uint64_t problem_hash = fnv1a(problem_text(problem));
+
+  EvaluatorOptions eo;
+  eo.threads = options.threads;
+  eo.progress = options.progress;
+  Evaluator evaluator(loaded.model, eo);
+
+  Json manifest;
+  manifest["solspace_version"] = SOLSPACE_VERSION;
+  manifest["problem"] = problem.name;
+  manifest["problem_file"] = problem.origin();
+  manifest["problem_hash"] = hex(problem_hash);
+  manifest["seed"] = seed;
+  manifest["threads"] = evaluator.threads();
+  manifest["started"] = now_iso();
+  manifest["steps"] = Json::array();
+  auto save_manifest = [&] { write_json_file((outdir / "run.json").string(), manifest); };
+
+  RunSummary summary;
+  std::vector<FinishedStep> finished;
+  std::uint64_t chain = fnv1a(SOLSPACE_VERSION, problem_hash ^ seed);
+  bool reuse_chain = options.resume;
+  for (std::size_t i = 0; i < spec.steps.size(); ++i) {
+    const StepSpec& s = spec.steps[i];
+    const StepKind& kind = *find_step_kind(s.kind);
+    chain = fnv1a(s.settings_text, fnv1a(s.kind + "/" + s.name, chain));
+    const std::string folder = fmt::format("{:02}-{}", i + 1, s.name);
+    const fs::path dir = outdir / folder;
+
+    // Reuse a finished step of an earlier run with identical inputs.
+    if (reuse_chain && previous.is_object() && previous.contains("steps") && i < previous["steps"].size()) {
+      const Json& old = previous["steps"][i];
+      bool same = old.value("name", "") == s.name && old.value("status", "") != "failed" &&
+                  old.value("status", "") != "running" && old.value("hash", "") == hex(chain);
+      if (same)
+        for (const auto& f : old.value("files", Json::array())) same = same && fs::exists(dir / f.get<std::string>());
+      if (same) {
+        Json rec = old;
+        rec["status"] = "reused";
+        manifest["steps"].push_back(rec);
+        save_manifest();
+        finished.push_back({s.name, s.kind, dir, old.value("summary", Json::object())});
+        summary.steps.push_back({s.name, s.kind, "reused", 0.0, 0, ""});
+        log(fmt::format("[{}/{}] {}: reused from the earlier run", i + 1, spec.steps.size(), s.name));
+        continue;
+      }
+    }
+    reuse_chain = false;
+
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::create_directories(dir);
+    Json rec;
+    rec["name"] = s.name;
+    rec["kind"] = s.kind;
+    rec["folder"] = folder;
+    rec["hash"] = hex(chain);
+    rec["status"] = "running";
+    rec["started"] = now_iso();
+    manifest["steps"].push_back(rec);
+    save_manifest();
+    log(fmt::format("[{}/{}] {}: {}", i + 1, spec.steps.size(), s.name, kind.description));
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t evals0 = evaluator.evaluations();
+    const std::uint64_t step_seed = derive_seed(seed, fnv1a(s.name));
+    StepContext ctx{loaded, problem, evaluator, s, TomlReader(*s.settings, problem.document->file,
+                    fmt::format("[[workflow.step]] '{}'", s.name)), dir, outdir, step_seed, finished, log};
+    StepResult result;
+    try {
+      result = kind.run(ctx);
+    } catch (const std::exception& e) {
+      Json& r = manifest["steps"].back();
+      r["status"] = "failed";
+      r["message"] = e.what();
+      r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      save_manifest();
+      throw RuntimeError(fmt::format("step '{}' ({}) failed: {}; the results of the earlier steps are kept in {}", s.name,
+                                     s.kind, e.what(), outdir.string()));
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t evals = evaluator.evaluations() - evals0;
+    Json& r = manifest["steps"].back();
+    r["status"] = "done";
+    r["seed"] = step_seed;
+    r["wall_s"] = wall;
+    r["evaluations"] = evals;
+    r["files"] = result.files;
+    r["summary"] = result.summary;
+    save_manifest();
+    finished.push_back({s.name, s.kind, dir, result.summary});
+    summary.steps.push_back({s.name, s.kind, "done", wall, evals, ""});
+    log(fmt::format("      done in {:.2f} s, {} evaluations", wall, evals));
+  }
+
+  manifest["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+  manifest["finished"] = now_iso();
+  save_manifest();
+
+  report::ReportOptions ro;
+  ro.settings = spec.report;
+  ro.settings_file = problem.document->file;
+  summary.report = report::write_report(loaded, outdir, ro);
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+  return summary;
+}
+
+}  // namespace solspace::workflow
