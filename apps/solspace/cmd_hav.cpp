@@ -260,7 +260,7 @@ int run_signal(const HavArgs& args) {
   return 0;
 }
 
-SOLSPACE_COMMAND({"hav", "hand-arm vibration of an acceleration record (ISO 5349-1): a_hw, a_hv, A(8)", 60,
+SOLSPACE_COMMAND({"hav", "Hand-arm vibration of an acceleration record (ISO 5349-1): a_hw, a_hv, A(8); or the Wh table", 60,
                   [](CLI::App& sub) -> std::function<int()> {
                     auto args = std::make_shared<HavArgs>();
                     sub.add_option("SIGNAL", args->signal,
