@@ -88,8 +88,9 @@ class WhFilter {
   std::array<Biquad, 3> sections_;
 };
 
-// The weighted signal; the start contains the filter transient. Designs the
-// filter on every call (about a microsecond); use WhFilter to reuse one.
+// The weighted signal; the start contains the filter transient. Each thread
+// keeps its last design (about 7 us to make), so repeated calls at one rate
+// cost only the filtering, about 3 ns per sample.
 std::vector<double> weight_wh(std::span<const double> signal, double sample_rate_hz);
 void weight_wh(std::span<const double> signal, double sample_rate_hz, std::span<double> out);
 
