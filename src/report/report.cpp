@@ -110,7 +110,8 @@ Json collect_report_data(const LoadedProblem& loaded, const fs::path& outdir, co
   if (!fs::exists(manifest)) throw InputError(fmt::format("{}: no run.json: not the output folder of `solspace run`", outdir.string()));
   data["run"] = Json::parse(read_file(manifest));
   data["problem"] = problem_json(p);
-  TomlReader settings(options.settings ? *options.settings : toml::table{}, options.settings_file, "[workflow.report]");
+  static const toml::table no_settings;
+  TomlReader settings(options.settings ? *options.settings : no_settings, options.settings_file, "[workflow.report]");
   data["title"] = options.settings ? settings.string_or("title", p.name) : p.name;
   const auto max_points = static_cast<std::size_t>(options.settings ? settings.integer_or("max_points", 20000) : 20000);
   Json pairs = Json::array();

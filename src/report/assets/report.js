@@ -28,7 +28,7 @@
     if (typeof v !== "number") return String(v);
     if (v === 0) return "0";
     const a = Math.abs(v);
-    if (a >= 1e6 || a < 1e-3) return v.toExponential((digits || 4) - 1);
+    if (a >= 1e7 || a < 1e-3) return Number(v.toPrecision(digits || 4)).toExponential().replace("e+", "e");
     return Number(v.toPrecision(digits || 4)).toString();
   }
   function pct(v, digits) { return v === null || v === undefined ? "–" : (100 * v).toFixed(digits === undefined ? 1 : digits) + " %"; }
@@ -196,11 +196,11 @@
         yaxis: { title: { text: label(yv.name) }, range: [yv.lower, yv.upper] }, shapes, annotations }));
     });
     const legend = el("p", { class: "legend-note" },
-      `${n.toLocaleString("en")} sampled designs (${sampleStep.summary.method}, seed ${sampleStep.summary.seed}): ` +
+      `${n.toLocaleString("en")} sampled designs (${sampleStep.summary.method}): ` +
       `${sampleStep.summary.good} good, ${sampleStep.summary.bad} bad, ${sampleStep.summary.failed} failed. ` +
       `Boxes: ${allBoxes.map(b => b.name + (b === solBox ? " (computed, solid)" : " (given, dashed)")).join(", ") || "none"}. ` +
-      `Each plot is a projection: a point is one 9-D design seen from two of its variables, so good and bad points overlap; ` +
-      `the box is the same in every plot.`.replace("9-D", `${vars.length}-D`));
+      `Each plot is a projection: a point is one ${vars.length}-D design seen from two of its variables, so good and bad ` +
+      `points can overlap; a box is the same in every plot.`);
     main.appendChild(section("solution-space", "Solution-space projections", legend, grid));
   }
 

@@ -1,0 +1,16 @@
+# Browser test of the run report: a small, fast workflow, then headless
+# Chromium (Debian's chromium, driven by playwright-core from web/).
+find_program(NODE_EXECUTABLE node)
+if(NOT NODE_EXECUTABLE)
+  message(WARNING "node not found: the browser test is not registered (run scripts/setup)")
+  return()
+endif()
+set(out ${CMAKE_BINARY_DIR}/tests/browser-run)
+add_test(NAME browser.report.workflow
+  COMMAND ${CMAKE_BINARY_DIR}/bin/solspace run ${PROJECT_SOURCE_DIR}/tests/browser/data/problem.toml -o ${out}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(browser.report.workflow PROPERTIES FIXTURES_SETUP report_run TIMEOUT 300 LABELS "browser;no-sanitizer")
+add_test(NAME browser.report.page
+  COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report.test.mjs ${out} ${CMAKE_BINARY_DIR}/tests/artifacts/report.png
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(browser.report.page PROPERTIES FIXTURES_REQUIRED report_run TIMEOUT 300 LABELS "browser;no-sanitizer")
