@@ -2,6 +2,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -50,10 +51,24 @@ std::string now_iso() {
   return buf;
 }
 
-std::string problem_text(const Problem& p) {
-  if (!p.source.empty() && fs::exists(p.source)) return read_file(p.source);
+// What every step's results depend on: the problem without its [workflow]
+// section, plus the contents of files the [model] table names (a parameter
+// file, a surrogate, a script). Editing one step's settings then reruns only
+// that step and those after it.
+std::string problem_fingerprint(const Problem& p) {
+  toml::table root = p.document->root;
+  root.erase("workflow");
   std::ostringstream ss;
-  ss << p.document->root;
+  ss << root;
+  const fs::path base = p.source.has_parent_path() ? p.source.parent_path() : fs::path(".");
+  if (const toml::table* model = root["model"].as_table()) {
+    for (const auto& [key, value] : *model) {
+      if (!value.is_string()) continue;
+      std::error_code ec;
+      const fs::path f = base / value.as_string()->get();
+      if (fs::is_regular_file(f, ec)) ss << "\n[file " << key.str() << "]\n" << read_file(f);
+    }
+  }
   return ss.str();
 }
 
@@ -79,7 +94,7 @@ RunSummary run_workflow(const LoadedProblem& loaded, const RunOptions& options) 
   fs::create_directories(outdir);
 
   const Json previous = options.resume ? read_manifest(outdir) : Json();
-  const std::uint64_t problem_hash = fnv1a(problem_text(problem));
+  const std::uint64_t problem_hash = fnv1a(problem_fingerprint(problem));
 
   EvaluatorOptions eo;
   eo.threads = options.threads;

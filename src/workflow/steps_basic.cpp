@@ -140,10 +140,11 @@ StepResult run_sample(StepContext& ctx) {
                     {"good", c.count(DesignClass::good)},
                     {"bad", c.count(DesignClass::bad)},
                     {"failed", c.count(DesignClass::failed)},
-                    {"violations", violations},
-                    {"evaluations_per_s", static_cast<double>(n) / std::max(eval_s, 1e-9)}};
+                    {"violations", violations}};
+  // The data file holds results only; the rate (a timing) goes to run.json alone.
   write_json_file(ctx.path("summary.json"), result.summary);
   result.files.push_back("summary.json");
+  result.summary["evaluations_per_s"] = static_cast<double>(n) / std::max(eval_s, 1e-9);
   return result;
 }
 

@@ -1,0 +1,215 @@
+// `solspace run`: step outputs, failures, and resuming after a kill.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include "cli.hpp"
+#include "temp_dir.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using solspace::test::run_cli;
+
+namespace {
+const std::string kData = std::string(SOLSPACE_SOURCE_DIR) + "/tests/workflow/data";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json manifest(const fs::path& dir) {
+  const std::string text = slurp(dir / "run.json");
+  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text, nullptr, false);
+}
+
+// Every data file of a run, except the manifest and the report (which hold times).
+std::map<std::string, std::string> data_files(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = fs::relative(e.path(), dir).string();
+    if (rel == "run.json" || rel == "report.html") continue;
+    files[rel] = slurp(e.path());
+  }
+  return files;
+}
+
+pid_t spawn_run(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {solspace::test::solspace_binary()};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", 1, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", 1, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+}  // namespace
+
+TEST(Workflow, KilledDuringSamplingThenResumedEqualsAnUninterruptedRun) {
+  solspace::test::TempDir tmp;
+  const std::string problem = kData + "/slow_problem.toml";
+  const auto whole = tmp / "whole";
+  const auto cut = tmp / "cut";
+  const auto r = run_cli({"run", problem, "-o", whole.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  // Start the same run and kill it (SIGKILL) while it is sampling.
+  const pid_t pid = spawn_run({"run", problem, "-o", cut.string()});
+  bool sampling = false;
+  for (int i = 0; i < 600 && !sampling; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto m = manifest(cut);
+    if (m.is_object() && m.contains("steps") && m["steps"].size() >= 2 && m["steps"][1]["status"] == "running")
+      sampling = true;
+  }
+  ASSERT_TRUE(sampling) << "the run never reached the sampling step";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(cut / "02-sample" / "samples.csv"));
+  const auto evaluate_csv = cut / "01-evaluate" / "designs.csv";
+  const auto mtime = fs::last_write_time(evaluate_csv);
+
+  const auto resumed = run_cli({"run", problem, "-o", cut.string(), "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const auto m = manifest(cut);
+  EXPECT_EQ(m["steps"][0]["status"], "reused");
+  EXPECT_EQ(m["steps"][1]["status"], "done");
+  EXPECT_EQ(fs::last_write_time(evaluate_csv), mtime) << "the finished step was recomputed";
+  const auto a = data_files(cut), b = data_files(whole);
+  EXPECT_EQ(a.size(), b.size());
+  for (const auto& [name, content] : b) {
+    ASSERT_TRUE(a.count(name)) << name << " missing after resume";
+    EXPECT_TRUE(a.at(name) == content) << name << " differs after resume";
+  }
+  EXPECT_TRUE(fs::exists(cut / "report.html"));
+}
+
+TEST(Workflow, ResumeRerunsAChangedStepAndEverythingAfterIt) {
+  solspace::test::TempDir tmp;
+  std::string text = slurp(std::string(SOLSPACE_SOURCE_DIR) + "/examples/crash2d/problem.toml");
+  const auto problem = tmp.write("p.toml", text);
+  const auto out = (tmp / "out").string();
+  ASSERT_EQ(run_cli({"run", problem.string(), "-o", out}).exit_code, 0);
+  auto r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto m = manifest(out);
+  for (const auto& s : m["steps"]) EXPECT_EQ(s["status"], "reused") << s["name"];
+
+  // Change the sweep's settings: evaluate and sample are reused, sweep and validate rerun.
+  const auto at = text.find("points = 31");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "points = 7");
+  tmp.write("p.toml", text);
+  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  m = manifest(out);
+  EXPECT_EQ(m["steps"][0]["status"], "reused");
+  EXPECT_EQ(m["steps"][1]["status"], "reused");
+  EXPECT_EQ(m["steps"][2]["status"], "done");
+  EXPECT_EQ(m["steps"][3]["status"], "done");
+
+  // A change outside [workflow] changes every step's inputs.
+  const auto lim = text.find("max = \"32*g\"");
+  ASSERT_NE(lim, std::string::npos);
+  text.replace(lim, 12, "max = \"30*g\"");
+  tmp.write("p.toml", text);
+  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  m = manifest(out);
+  for (const auto& s : m["steps"]) EXPECT_EQ(s["status"], "done") << s["name"];
+}
+
+TEST(Workflow, FailedEvaluationsAreRecordedAndAMissingFileRerunsItsStep) {
+  solspace::test::TempDir tmp;
+  const auto problem = tmp.write("p.toml", R"(
+[problem]
+name = "fails in the sweep"
+[model]
+type = "command"
+command = "exit 1"
+timeout = 5
+[[variable]]
+name = "x"
+lower = 0
+upper = 1
+[[qoi]]
+name = "y"
+[workflow]
+[[workflow.step]]
+kind = "sample"
+n = 3
+[[workflow.step]]
+kind = "sweep"
+variable = "x"
+range = [0.0, 1.0]
+points = 2
+designs = ["reference"]
+qois = ["y"]
+)");
+  // Failed evaluations are data, not a step failure: the run completes and records them.
+  const auto out = tmp / "out";
+  auto r = run_cli({"run", problem.string(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto samples = slurp(out / "01-sample" / "samples.csv");
+  EXPECT_NE(samples.find("failed,command exited with status 1"), std::string::npos) << samples;
+  EXPECT_NE(slurp(out / "02-sweep" / "sweep.csv").find("failed"), std::string::npos);
+
+  // A finished step whose output file has gone is run again on --resume.
+  fs::remove(out / "01-sample" / "samples.csv");
+  r = run_cli({"run", problem.string(), "-o", out.string(), "--resume"});
+  EXPECT_EQ(r.exit_code, 0) << "a missing output file makes the step run again";
+  EXPECT_TRUE(fs::exists(out / "01-sample" / "samples.csv"));
+}
+
+TEST(Workflow, BadWorkflowSettingsAreInputErrorsBeforeAnythingRuns) {
+  solspace::test::TempDir tmp;
+  std::string text = slurp(std::string(SOLSPACE_SOURCE_DIR) + "/examples/crash2d/problem.toml");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"kind = \"sample\"", "kind = \"smaple\""},
+      {"n = 2000", "n = 0"},
+      {"variable = \"F1\"", "variable = \"F9\""},
+      {"designs = [\"reference\", \"optimal-centre\"]\npoints", "designs = [\"nobody\"]\npoints"},
+      {"method = \"sobol\"", "method = \"halton\""},
+      {"pairs = [[\"F1\", \"F2\"]]", "pairs = [[\"F1\", \"F3\"]]"},
+  };
+  const std::vector<std::string> expected = {"unknown step kind 'smaple'", "must be at least 1", "unknown variable 'F9'",
+                                             "no design named 'nobody'", "unknown sampling method 'halton'",
+                                             "unknown variable 'F3'"};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    std::string t = text;
+    const auto at = t.find(cases[i].first);
+    ASSERT_NE(at, std::string::npos) << cases[i].first;
+    t.replace(at, cases[i].first.size(), cases[i].second);
+    const auto p = tmp.write("bad" + std::to_string(i) + ".toml", t);
+    const auto out = tmp / ("out" + std::to_string(i));
+    for (const char* cmd : {"check", "run"}) {
+      const auto r = std::string(cmd) == "run" ? run_cli({"run", p.string(), "-o", out.string()}) : run_cli({"check", p.string()});
+      EXPECT_EQ(r.exit_code, 2) << cmd << " " << cases[i].second << ": " << r.err;
+      EXPECT_NE(r.err.find(expected[i]), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find(".toml:"), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(out / "run.json"));
+  }
+}
