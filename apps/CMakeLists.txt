@@ -8,6 +8,8 @@ target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nloh
   solspace::sampling
   solspace::models
   solspace::vibration
+  solspace::mbs
+  solspace::rammer
   solspace::problem
   solspace::report
   solspace::workflow
