@@ -1,4 +1,4 @@
-solspace_bench(rammer_bench SOURCES rammer_bench.cpp DEPS solspace::rammer solspace::problem)
+solspace_bench(rammer_bench SOURCES rammer_bench.cpp DEPS solspace::rammer solspace::problem solspace::sampling)
 # Not a benchmark: the calibration, sensitivity and convergence studies of docs/rammer-model.md.
 add_executable(rammer_studies rammer_studies.cpp)
 set_target_properties(rammer_studies PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

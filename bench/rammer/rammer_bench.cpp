@@ -6,8 +6,10 @@
 
 #include <string>
 
+#include "solspace/models/evaluator.hpp"
 #include "solspace/problem/load.hpp"
 #include "solspace/rammer/rammer_model.hpp"
+#include "solspace/sampling/sampling.hpp"
 
 namespace {
 
@@ -39,6 +41,24 @@ void BM_RammerStaticCase(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(solspace::rammer::solve_static_case(p).theta);
 }
 BENCHMARK(BM_RammerStaticCase)->Unit(benchmark::kMicrosecond);
+
+// What `solspace sample examples/rammer/problem.toml -n 1000` does on 2 threads
+// (Sobol designs in Table 2's box): designs per second in the counter.
+void BM_RammerSample1000TwoThreads(benchmark::State& state) {
+  const solspace::Problem& p = problem().problem;
+  const solspace::Matrix x = solspace::sample_box(solspace::SamplingMethod::sobol, p.design_space(), 1000, 1);
+  solspace::EvaluatorOptions o;
+  o.threads = 2;
+  solspace::Evaluator ev(problem().model, o);
+  std::size_t failed = 0;
+  for (auto _ : state) {
+    const solspace::EvaluationBatch r = ev.evaluate(x);
+    failed = r.failures();
+  }
+  state.counters["designs/s"] = benchmark::Counter(1000.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["failed"] = static_cast<double>(failed);
+}
+BENCHMARK(BM_RammerSample1000TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

@@ -244,12 +244,10 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   const double hand_distance = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x() - handle_static.x();
   std::copy(s0.q().begin(), s0.q().end(), state.q().begin());
   sys.compute_kinematics(0.0, state.y, ws, true);
-  const Vec2 handle_start = ws.kinematics.point_position(dyn.top, dyn.handle_point);
   const double sole_start = ws.kinematics.point_position(dyn.plate, dyn.sole_center).x();
   // The anchor starts where the hold puts it relative to the sole; its height is the held handle height.
   state.y[layout.hand + OperatorHand::anchor_x] = sole_start - hand_distance;
   state.y[layout.hand + OperatorHand::anchor_z] = handle_static.y();
-  (void)handle_start;
   if (options.start) {
     const PeriodicState& start = *options.start;
     if (start.y.size() != state.y.size()) return failed("the warm start does not fit the dynamic system");
@@ -289,7 +287,8 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
   Range range;
 
   // Monitors and sampling inside the steps.
-  const int ring_cycles = window_wanted + max_period - 1;
+  // The window of the longest period and the one a period earlier must fit.
+  const int ring_cycles = window_wanted + 2 * max_period;
   CycleRing ring(ring_cycles, per_cycle, ny);
   std::string monitor_failure;
   int k = 0;            // the cycle being integrated (1-based)
@@ -454,14 +453,18 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     if (sampling)
       for (int j = 1; j <= per_cycle; ++j)
         ring.sample(k, j) = evaluate_sample(dyn, p, (k - 1) * period + j / fs, ring.slot(k, j), layout.hand, sws);
-    auto& blocks = block_ahv.emplace_back();
-    blocks.fill(std::numeric_limits<double>::quiet_NaN());
-    for (int P = 1; P <= max_period; ++P) {
-      const int w = (window_wanted + P - 1) / P * P;
-      bool sampled = k >= w;
-      for (int c = k - w + 1; c <= k && sampled; ++c) sampled = ring.holds(c) == c;
-      if (sampled) blocks[static_cast<std::size_t>(P)] = window_ahv(k, w);
-    }
+    block_ahv.emplace_back().fill(std::numeric_limits<double>::quiet_NaN());
+    // a_hv of the window for period P ending with cycle c, computed when first asked for (NaN: not sampled).
+    auto block = [&](int c, int P) {
+      double& b = block_ahv[static_cast<std::size_t>(c)][static_cast<std::size_t>(P)];
+      if (std::isnan(b)) {
+        const int w = (window_wanted + P - 1) / P * P;
+        bool sampled = c >= w && k - c + w <= ring.cycles();
+        for (int cc = c - w + 1; cc <= c && sampled; ++cc) sampled = ring.holds(cc) == cc;
+        if (sampled) b = window_ahv(c, w);
+      }
+      return b;
+    };
 
     // Settled with period P: the jumping repeats (the Poincare map changes by
     // less than the tolerance per period, at two boundaries in a row) and the
@@ -473,7 +476,7 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
         if (!(now < set.periodicity_tolerance && residuals[static_cast<std::size_t>(k - 1)][up] < set.periodicity_tolerance))
           continue;
         if (k <= P) continue;
-        const double a_now = blocks[up], a_before = block_ahv[static_cast<std::size_t>(k - P)][up];
+        const double a_now = block(k, P), a_before = block(k - P, P);
         if (!(std::abs(a_now - a_before) <= set.ahv_tolerance * a_now)) continue;  // NaN: not sampled yet
         // A period-1 state approached along a decaying spiral (a complex or
         // negative multiplier of the map) nearly repeats after P > 1 cycles
