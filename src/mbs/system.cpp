@@ -131,7 +131,6 @@ Workspace System::make_workspace() const {
   Workspace ws;
   ws.kinematics.bodies_.resize(bodies_.size());
   for (auto& b : ws.kinematics.bodies_) b.jacobian.setZero(3, coordinates_);
-  ws.forces.kinematics_ = &ws.kinematics;
   ws.forces.wrench_.assign(bodies_.size(), Eigen::Vector3d::Zero());
   ws.mass.setZero(coordinates_, coordinates_);
   ws.factor.setZero(coordinates_, coordinates_);
@@ -289,6 +288,7 @@ void System::compute_kinematics(double t, std::span<const double> y, Workspace& 
 
 void System::compute_forces(std::span<const double> y, Workspace& ws, std::span<double> aux_rate) const {
   Forces& f = ws.forces;
+  f.kinematics_ = &ws.kinematics;  // set here, not once: a Workspace may be moved
   for (int i = 0; i < bodies(); ++i) {
     const double m = bodies_[static_cast<std::size_t>(i)].mass;
     f.wrench_[static_cast<std::size_t>(i)] = {m * gravity_.x(), m * gravity_.y(), 0.0};

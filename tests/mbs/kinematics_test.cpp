@@ -157,6 +157,25 @@ TEST(MbsKinematics, PointVelocityIsDerivativeOfPointPosition) {
   EXPECT_NEAR(v.y(), fd.y(), 1e-7);
 }
 
+// A workspace is plain scratch memory: moved or copied, it gives the same result.
+TEST(MbsSystem, MovedWorkspaceGivesTheSameDerivatives) {
+  System s = make_tree();
+  s.add_force(std::make_shared<SpringDamper>("spring", kGround, Vec2(1.0, 1.0), 2, Vec2::Zero(),
+                                             SpringDamperProperties{500.0, 3.0, 0.5, 0.0}));
+  std::vector<double> y = {0.1, 0.2, 0.3, -0.5, 0.02, 1.0, -1.0, 2.0, 3.0, -0.5};
+  std::vector<double> a(y.size()), b(y.size());
+  Workspace fresh = s.make_workspace();
+  ASSERT_TRUE(s.derivatives(0.1, y, a, fresh));
+  Workspace source = s.make_workspace();
+  Workspace moved = std::move(source);
+  std::vector<Workspace> many;
+  many.push_back(std::move(moved));
+  many.resize(4);  // reallocation moves it again
+  many[1] = s.make_workspace();
+  ASSERT_TRUE(s.derivatives(0.1, y, b, many[0]));
+  EXPECT_EQ(a, b);
+}
+
 TEST(MbsSystem, RejectsInvalidBodiesAndJoints) {
   System s;
   EXPECT_THROW(s.add_body({"massless", 0.0, 1.0}, Joint{}), std::invalid_argument);
