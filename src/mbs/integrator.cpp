@@ -26,6 +26,7 @@ bool IntegratorOptions::IsValid(std::string* why) const {
   if (!(initial_step >= min_step && initial_step <= max_step)) return bad("initial_step must be in [min_step, max_step]");
   if (!(contact_step >= min_step && contact_step <= max_step)) return bad("contact_step must be in [min_step, max_step]");
   if (max_steps == 0) return bad("max_steps must be > 0");
+  if (!(max_step_growth > 1.0 && max_step_growth <= 10.0)) return bad("max_step_growth must be in (1, 10]");
   return true;
 }
 
@@ -76,7 +77,34 @@ class ComponentErrorChecker {
   double rtol_ = 1e-6;
 };
 
-using Controlled = odeint::controlled_runge_kutta<Dopri5, ComponentErrorChecker>;
+// odeint's step adjuster with the growth per step capped at max_growth (odeint
+// allows 5): a step after a hard impact that grows less is rejected less often.
+class CappedStepAdjuster {
+ public:
+  using time_type = double;
+  using value_type = double;
+  CappedStepAdjuster(double max_dt = 0.0, double max_growth = 5.0) : max_dt_(max_dt), max_growth_(max_growth) {}
+  double decrease_step(double dt, double error, int error_order) const {
+    dt *= std::max(0.9 * std::pow(error, -1.0 / (error_order - 1)), 0.2);
+    return max_dt_ > 0.0 ? std::min(dt, max_dt_) : dt;
+  }
+  double increase_step(double dt, double error, int stepper_order) const {
+    if (error < 0.5) {
+      error = std::max(std::pow(max_growth_ / 0.9, -static_cast<double>(stepper_order)), error);
+      dt *= 0.9 * std::pow(error, -1.0 / stepper_order);
+      if (max_dt_ > 0.0) dt = std::min(dt, max_dt_);
+    }
+    return dt;
+  }
+  bool check_step_size_limit(double dt) const { return max_dt_ <= 0.0 || dt <= max_dt_; }
+  double get_max_dt() const { return max_dt_; }
+
+ private:
+  double max_dt_;
+  double max_growth_;
+};
+
+using Controlled = odeint::controlled_runge_kutta<Dopri5, ComponentErrorChecker, CappedStepAdjuster>;
 
 struct Rhs {
   const System* system;
@@ -129,7 +157,7 @@ struct Integrator::Impl {
   Impl(const System& s, IntegratorOptions o)
       : system(s), options(std::move(o)), ws(s.make_workspace()), check_ws(s.make_workspace()),
         stepper(ComponentErrorChecker(component_tolerances(s, options), options.relative_tolerance),
-                Controlled::step_adjuster_type(options.max_step)) {
+                CappedStepAdjuster(options.max_step, options.max_step_growth)) {
     for (std::size_t e = 0; e < s.force_elements().size(); ++e)
       if (s.force_elements()[e]->is_contact()) contacts.push_back(static_cast<int>(e));
     gaps_old.resize(contacts.size());

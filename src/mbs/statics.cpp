@@ -136,6 +136,7 @@ LinearModel linearize(const System& system, const State& state, bool frozen_driv
   };
   Vector qp, qm;
   forces(y, qp);
+  system.symmetrize_mass(ws);
   lin.mass = ws.mass;
   for (int j = 0; j < 2 * n; ++j) {
     const auto k = static_cast<std::size_t>(j);

@@ -330,6 +330,11 @@ void System::assemble(Workspace& ws) const {
       }
     }
   }
+}
+
+void System::symmetrize_mass(Workspace& ws) const {
+  const int n = coordinates_;
+  double* mass = ws.mass.data();
   for (int c = 0; c < n; ++c)
     for (int r = c + 1; r < n; ++r) mass[c + n * r] = mass[r + n * c];
 }
@@ -378,7 +383,7 @@ bool System::derivatives(double t, std::span<const double> y, std::span<double> 
   compute_forces(y, ws, dydt.subspan(2 * n));
   assemble(ws);
   const int nc = coordinates_;
-  std::copy(ws.mass.data(), ws.mass.data() + nc * nc, ws.factor.data());
+  std::copy(ws.mass.data(), ws.mass.data() + nc * nc, ws.factor.data());  // lower triangle used
   if (!ldlt(ws.factor.data(), nc)) return false;
   std::copy(ws.generalized_force.data(), ws.generalized_force.data() + nc, ws.acceleration.data());
   ldlt_solve(ws.factor.data(), nc, ws.acceleration.data());

@@ -162,8 +162,10 @@ class CycleRing {
   std::span<double> slot(int k, int j) { return {data_.data() + row(k, j) * ny_, ny_}; }
   Sample& sample(int k, int j) { return samples_[row(k, j)]; }
   double& peak_force(int k) { return peak_[static_cast<std::size_t>((k - 1) % cycles_)]; }
-  // Which cycle's samples a slot holds (0: none yet).
+  // Which cycle's samples a slot holds (0: none yet), and which cycle's
+  // samples have been evaluated (accelerations, soil force).
   int& holds(int k) { return holds_[static_cast<std::size_t>((k - 1) % cycles_)]; }
+  int& evaluated(int k) { return evaluated_[static_cast<std::size_t>((k - 1) % cycles_)]; }
   int cycles() const { return cycles_; }
 
  private:
@@ -174,6 +176,7 @@ class CycleRing {
   std::vector<Sample> samples_;
   std::vector<double> peak_;
   std::vector<int> holds_ = std::vector<int>(static_cast<std::size_t>(cycles_), 0);
+  std::vector<int> evaluated_ = std::vector<int>(static_cast<std::size_t>(cycles_), 0);
 };
 
 }  // namespace
@@ -389,11 +392,20 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     return failed(std::move(reason));
   };
 
+  // The holding point's accelerations (and soil force, sole height) of a
+  // sampled cycle, evaluated when a window first needs them.
+  auto evaluate_cycle = [&](int c) {
+    if (ring.evaluated(c) == c) return;
+    for (int j = 1; j <= per_cycle; ++j)
+      ring.sample(c, j) = evaluate_sample(dyn, p, (c - 1) * period + j / fs, ring.slot(c, j), layout.hand, sws);
+    ring.evaluated(c) = c;
+  };
   // a_hv of the `w` cycles ending with cycle c, over their periodic continuation.
   std::vector<double> wx, wz, scratch;
   auto window_ahv = [&](int c, int w, double* hwx = nullptr, double* hwz = nullptr) {
     wx.resize(static_cast<std::size_t>(w * per_cycle));
     wz.resize(wx.size());
+    for (int cc = c - w + 1; cc <= c; ++cc) evaluate_cycle(cc);
     for (int cc = c - w + 1; cc <= c; ++cc)
       for (int j = 1; j <= per_cycle; ++j) {
         const Sample& smp = ring.sample(cc, j);
@@ -448,11 +460,6 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
     sole_x_prev = sole_x;
     if (auto rs = integ.start(state, true); !rs.ok()) return run_failed("dynamic load case: " + rs.message);
 
-    // The holding point's accelerations of the cycle just done, and a_hv of
-    // each candidate window that ends with it.
-    if (sampling)
-      for (int j = 1; j <= per_cycle; ++j)
-        ring.sample(k, j) = evaluate_sample(dyn, p, (k - 1) * period + j / fs, ring.slot(k, j), layout.hand, sws);
     block_ahv.emplace_back().fill(std::numeric_limits<double>::quiet_NaN());
     // a_hv of the window for period P ending with cycle c, computed when first asked for (NaN: not sampled).
     auto block = [&](int c, int P) {
@@ -468,7 +475,8 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
 
     // Settled with period P: the jumping repeats (the Poincare map changes by
     // less than the tolerance per period, at two boundaries in a row) and the
-    // window's a_hv has stopped changing from one period to the next.
+    // window's a_hv has stopped changing, from one period to the next, twice
+    // in a row (once can be a turning point of the approach).
     if (k >= set.min_settle_cycles)
       for (int P = 1; P <= max_period && !period_found; ++P) {
         const auto up = static_cast<std::size_t>(P);
@@ -476,8 +484,12 @@ DynamicCaseResult simulate_dynamic_case(const RammerParameters& p, const Dynamic
         if (!(now < set.periodicity_tolerance && residuals[static_cast<std::size_t>(k - 1)][up] < set.periodicity_tolerance))
           continue;
         if (k <= P) continue;
-        const double a_now = block(k, P), a_before = block(k - P, P);
-        if (!(std::abs(a_now - a_before) <= set.ahv_tolerance * a_now)) continue;  // NaN: not sampled yet
+        // The window's a_hv steady over the last two periods (NaN: not sampled yet).
+        if (k <= 2 * P) continue;
+        const double a_now = block(k, P), a_before = block(k - P, P), a_earlier = block(k - 2 * P, P);
+        if (!(std::abs(a_now - a_before) <= set.ahv_tolerance * a_now &&
+              std::abs(a_before - a_earlier) <= set.ahv_tolerance * a_now))
+          continue;
         // A period-1 state approached along a decaying spiral (a complex or
         // negative multiplier of the map) nearly repeats after P > 1 cycles
         // too. A true period P > 1 has a one-cycle change well above the

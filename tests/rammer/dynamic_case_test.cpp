@@ -142,7 +142,9 @@ TEST(RammerDynamics, TighterToleranceChangesAhvByLessThanOnePercent) {
   const DynamicCaseResult tight = simulate_dynamic_case(p);
   ASSERT_TRUE(tight.ok) << tight.failure;
   EXPECT_NEAR(tight.a_hv, reference_run().a_hv, 0.01 * reference_run().a_hv);
-  EXPECT_GT(tight.statistics.accepted_steps, reference_run().statistics.accepted_steps);
+  // It did work harder: more steps per simulated second.
+  EXPECT_GT(static_cast<double>(tight.statistics.accepted_steps) / tight.simulated_time,
+            1.2 * static_cast<double>(reference_run().statistics.accepted_steps) / reference_run().simulated_time);
 }
 
 TEST(RammerDynamics, DoublingTheWindowChangesAhvByLessThanOnePercent) {

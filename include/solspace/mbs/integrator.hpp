@@ -32,6 +32,7 @@ struct IntegratorOptions {
   double contact_step = 2e-5;     // s: the approach bound and the in-step check never ask for less
   bool approach_bound = true;     // bound steps by the time to impact (off only to test the in-step check)
   std::size_t max_steps = 1'000'000;  // accepted plus rejected, per Integrator
+  double max_step_growth = 5.0;   // largest factor by which a step may exceed the one before
 
   bool IsValid(std::string* why = nullptr) const;
 };

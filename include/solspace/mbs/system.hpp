@@ -213,8 +213,10 @@ class System {
   // Applies gravity and every force element: generalized forces Q and the
   // rates of the auxiliary states (written to aux_rate when not empty).
   void compute_forces(std::span<const double> y, Workspace& ws, std::span<double> aux_rate) const;
-  // Mass matrix and generalized forces (after compute_kinematics and compute_forces).
+  // Mass matrix (its lower triangle) and generalized forces, after
+  // compute_kinematics and compute_forces; symmetrize_mass() fills the upper triangle.
   void assemble(Workspace& ws) const;
+  void symmetrize_mass(Workspace& ws) const;
 
   // The ODE right-hand side dy/dt. Returns false when the mass matrix is not
   // positive definite or the result is not finite.
