@@ -91,7 +91,7 @@ struct RammerParameters {
   double origin_height = 0.55;          // m, O above the sole along the main axis
   mbs::Vec2 body_cog{0.0, 0.0};         // m, rammer body centre of gravity
   double crank_center_z = 0.05;         // m, crank shaft on the main axis
-  double crank_radius = 0.02527;        // m, = A of eq. (1), calibrated (examples/rammer/model.toml)
+  double crank_radius = 0.02528;        // m, = A of eq. (1), calibrated (examples/rammer/model.toml)
   double rod_length = 0.10;             // m, connection rod I, pin to pin
   double rod_cog_fraction = 0.5;        // rod I centre of gravity, from the piston pin towards the crank pin
   double piston_cog_below_pin = 0.19;   // m, connection rod II centre of gravity below its pin
