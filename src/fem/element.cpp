@@ -114,6 +114,33 @@ Eigen::MatrixXd stiffness(std::span<const Eigen::Vector3d> coords, const Eigen::
   return k;
 }
 
+// For an isotropic material the 3x3 block of nodes (i, j) is
+//   w (lambda g_i g_j^T + mu g_j g_i^T + mu (g_i . g_j) I),
+// an order of magnitude cheaper than B^T D B.
+template <int N>
+void isotropic_stiffness(std::span<const Eigen::Vector3d> coords, double lambda, double mu, Eigen::MatrixXd& k) {
+  const auto x = coordinate_matrix<N>(coords);
+  k.setZero(3 * N, 3 * N);
+  Eigen::Matrix<double, N, 3> g;
+  for (const auto& q : quadrature<N>()) {
+    const double w = q.weight * physical_gradients<N>(x, q.xi, g);
+    const double wl = w * lambda, wm = w * mu;
+    for (int j = 0; j < N; ++j) {
+      const Eigen::RowVector3d gj = g.row(j);
+      for (int i = j; i < N; ++i) {
+        const Eigen::RowVector3d gi = g.row(i);
+        const double dot = wm * gi.dot(gj);
+        auto block = k.block<3, 3>(3 * i, 3 * j);
+        block.noalias() += wl * gi.transpose() * gj + wm * gj.transpose() * gi;
+        block.diagonal().array() += dot;
+      }
+    }
+  }
+  // Fill the upper triangle of blocks from the lower one.
+  for (int j = 0; j < N; ++j)
+    for (int i = j + 1; i < N; ++i) k.block<3, 3>(3 * j, 3 * i) = k.block<3, 3>(3 * i, 3 * j).transpose();
+}
+
 template <int N>
 double volume(std::span<const Eigen::Vector3d> coords) {
   const auto x = coordinate_matrix<N>(coords);
@@ -128,6 +155,22 @@ double volume(std::span<const Eigen::Vector3d> coords) {
 Eigen::MatrixXd element_stiffness(ElementType type, std::span<const Eigen::Vector3d> coords,
                                   const Eigen::Matrix<double, 6, 6>& elasticity) {
   return type == ElementType::tet4 ? stiffness<4>(coords, elasticity) : stiffness<10>(coords, elasticity);
+}
+
+void element_stiffness(ElementType type, std::span<const Eigen::Vector3d> coords, const IsotropicMaterial& material,
+                       Eigen::MatrixXd& k) {
+  const double lambda = material.lame_lambda(), mu = material.shear_modulus();
+  if (type == ElementType::tet4)
+    isotropic_stiffness<4>(coords, lambda, mu, k);
+  else
+    isotropic_stiffness<10>(coords, lambda, mu, k);
+}
+
+Eigen::MatrixXd element_stiffness(ElementType type, std::span<const Eigen::Vector3d> coords,
+                                  const IsotropicMaterial& material) {
+  Eigen::MatrixXd k;
+  element_stiffness(type, coords, material, k);
+  return k;
 }
 
 double element_volume(ElementType type, std::span<const Eigen::Vector3d> coords) {

@@ -1,9 +1,14 @@
 #include "solspace/fem/static_problem.hpp"
 
 #include <chrono>
+#include <optional>
+#include <string_view>
 #include <cmath>
 #include <stdexcept>
 
+#include <iostream>  // Eigen's MetisSupport uses std::cerr without including it
+
+#include <Eigen/MetisSupport>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Eigen/Geometry>
@@ -13,6 +18,14 @@
 #include "solspace/fem/error.hpp"
 
 namespace solspace::fem {
+
+std::string to_string(Ordering ordering) { return ordering == Ordering::metis ? "metis" : "amd"; }
+
+std::optional<Ordering> parse_ordering(std::string_view name) {
+  if (name == "metis") return Ordering::metis;
+  if (name == "amd") return Ordering::amd;
+  return std::nullopt;
+}
 
 std::string to_string(RigidDof dof) {
   static const char* names[] = {"ux", "uy", "uz", "rx", "ry", "rz"};
@@ -173,7 +186,6 @@ class SystemBuilder {
     const auto& mesh = *p_.mesh_;
     const int npe = nodes_per_element(mesh.type);
     const int ndof = 3 * npe;
-    const auto d = p_.material_.elasticity_matrix();
     const auto n = static_cast<int>(interior_);
     const auto k = static_cast<int>(unknowns_ - interior_);
     std::vector<Triplet> triplets;
@@ -183,6 +195,7 @@ class SystemBuilder {
     rhs = Eigen::VectorXd::Zero(n);
     std::vector<Eigen::Vector3d> x(static_cast<std::size_t>(npe));
     std::vector<const Expansion*> e(static_cast<std::size_t>(ndof));
+    Eigen::MatrixXd ke(ndof, ndof);
     for (std::size_t el = 0; el < mesh.element_count(); ++el) {
       const auto conn = mesh.element(el);
       for (int a = 0; a < npe; ++a) {
@@ -190,9 +203,8 @@ class SystemBuilder {
         x[static_cast<std::size_t>(a)] = mesh.nodes[node];
         for (int c = 0; c < 3; ++c) e[static_cast<std::size_t>(3 * a + c)] = &nodal_[3 * node + static_cast<std::size_t>(c)];
       }
-      Eigen::MatrixXd ke;
       try {
-        ke = element_stiffness(mesh.type, x, d);
+        element_stiffness(mesh.type, x, p_.material_, ke);
       } catch (const MeshError& err) {
         throw MeshError(fmt::format("element {}: {}", el, err.what()));
       }
@@ -221,7 +233,7 @@ class SystemBuilder {
     }
     kii.resize(n, n);
     kii.setFromTriplets(triplets.begin(), triplets.end());
-    // kcc holds its lower triangle, with the diagonal counted once per (a, b) order: complete it.
+    // kcc holds its lower triangle: complete it.
     for (int i = 0; i < k; ++i)
       for (int j = i + 1; j < k; ++j) kcc(i, j) = kcc(j, i);
     if (homogeneous_) return;
@@ -257,11 +269,12 @@ class SystemBuilder {
 
 namespace {
 
-using Ldlt = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
-
-// Factorises and checks that the factorisation can be trusted.
-void factorize(Ldlt& ldlt, const SparseMatrix& k, const SystemBuilder& sys, const SolverOptions& options,
-               SolveSummary& summary) {
+// Factorises K (lower triangle), checks that the factorisation can be
+// trusted, and solves K X = B.
+template <class Solver>
+Eigen::MatrixXd factor_and_solve(const SparseMatrix& k, const Eigen::MatrixXd& rhs, const SystemBuilder& sys,
+                                 const SolverOptions& options, SolveSummary& summary) {
+  Solver ldlt;
   const auto t0 = Clock::now();
   ldlt.compute(k);
   summary.factorization_seconds = seconds_since(t0);
@@ -281,14 +294,26 @@ void factorize(Ldlt& ldlt, const SparseMatrix& k, const SystemBuilder& sys, cons
         "unknown: {}): the model is not supported against rigid-body motion, or part of it is disconnected",
         summary.pivot_ratio, options.min_pivot_ratio, sys.describe(original)));
   }
-}
-
-void check_residual(double residual, const SolverOptions& options) {
-  if (!(residual <= options.max_relative_residual))
+  Eigen::MatrixXd x = ldlt.solve(rhs);
+  if (!x.allFinite()) throw SingularSystemError("the linear solve produced non-finite displacements");
+  const Eigen::MatrixXd r = k.selfadjointView<Eigen::Lower>() * x - rhs;
+  const double norm = rhs.norm();
+  summary.relative_residual = norm > 0.0 ? r.norm() / norm : r.norm();
+  if (!(summary.relative_residual <= options.max_relative_residual))
     throw SingularSystemError(fmt::format(
         "the linear solve is inaccurate (relative residual {:.2e}, limit {:.0e}): the stiffness matrix is too "
         "ill-conditioned",
-        residual, options.max_relative_residual));
+        summary.relative_residual, options.max_relative_residual));
+  return x;
+}
+
+Eigen::MatrixXd factor_and_solve(const SparseMatrix& k, const Eigen::MatrixXd& rhs, const SystemBuilder& sys,
+                                 const SolverOptions& options, SolveSummary& summary) {
+  if (options.ordering == Ordering::metis)
+    return factor_and_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::MetisOrdering<int>>>(
+        k, rhs, sys, options, summary);
+  return factor_and_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>>(
+      k, rhs, sys, options, summary);
 }
 
 void check_options(const SolverOptions& options) {
@@ -375,16 +400,7 @@ StaticSolution StaticProblem::solve(const SolverOptions& options) const {
   out.summary.matrix_nonzeros = static_cast<std::size_t>(k.nonZeros());
 
   Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sys.unknowns()));
-  if (sys.unknowns() > 0) {
-    Ldlt ldlt;
-    factorize(ldlt, k, sys, options, out.summary);
-    q = ldlt.solve(rhs);
-    const double norm = rhs.norm();
-    const Eigen::VectorXd r = k.selfadjointView<Eigen::Lower>() * q - rhs;
-    out.summary.relative_residual = norm > 0.0 ? r.norm() / norm : r.norm();
-    if (!q.allFinite()) throw SingularSystemError("the linear solve produced non-finite displacements");
-    check_residual(out.summary.relative_residual, options);
-  }
+  if (sys.unknowns() > 0) q = factor_and_solve(k, rhs, sys, options, out.summary).col(0);
 
   // Nodal displacements.
   const std::size_t nodes = mesh_->node_count();
@@ -399,9 +415,9 @@ StaticSolution StaticProblem::solve(const SolverOptions& options) const {
   // Internal nodal forces K u, element by element; the reaction is K u - f.
   out.reaction = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(3 * nodes));
   const int npe = nodes_per_element(mesh_->type);
-  const auto d = material_.elasticity_matrix();
   std::vector<Eigen::Vector3d> x(static_cast<std::size_t>(npe));
   Eigen::VectorXd ue(3 * npe);
+  Eigen::MatrixXd ke(3 * npe, 3 * npe);
   for (std::size_t el = 0; el < mesh_->element_count(); ++el) {
     const auto conn = mesh_->element(el);
     for (int a = 0; a < npe; ++a) {
@@ -409,7 +425,8 @@ StaticSolution StaticProblem::solve(const SolverOptions& options) const {
       x[static_cast<std::size_t>(a)] = mesh_->nodes[static_cast<std::size_t>(node)];
       ue.segment<3>(3 * a) = out.displacement.segment<3>(3 * node);
     }
-    const Eigen::VectorXd fe = element_stiffness(mesh_->type, x, d) * ue;
+    element_stiffness(mesh_->type, x, material_, ke);
+    const Eigen::VectorXd fe = ke * ue;
     for (int a = 0; a < npe; ++a) out.reaction.segment<3>(3 * conn[static_cast<std::size_t>(a)]) += fe.segment<3>(3 * a);
   }
   for (std::size_t dof = 0; dof < 3 * nodes; ++dof) out.reaction(static_cast<Eigen::Index>(dof)) -= nodal_force_[dof];
@@ -451,16 +468,8 @@ Eigen::MatrixXd StaticProblem::rigid_body_stiffness(int body, std::span<const Ri
   s.matrix_nonzeros = static_cast<std::size_t>(kii.nonZeros());
   Eigen::MatrixXd kc = kcc;
   if (sys.interior() > 0) {
-    Ldlt ldlt;
-    factorize(ldlt, kii, sys, options, s);
     const Eigen::MatrixXd kic = kci.transpose();
-    const Eigen::MatrixXd xsol = ldlt.solve(kic);
-    if (!xsol.allFinite()) throw SingularSystemError("the linear solve produced non-finite displacements");
-    const Eigen::MatrixXd r = kii.selfadjointView<Eigen::Lower>() * xsol - kic;
-    const double norm = kic.norm();
-    s.relative_residual = norm > 0.0 ? r.norm() / norm : r.norm();
-    check_residual(s.relative_residual, options);
-    kc -= kci * xsol;
+    kc -= kci * factor_and_solve(kii, kic, sys, options, s);
   }
   kc = 0.5 * (kc + kc.transpose()).eval();
   if (summary) *summary = s;

@@ -123,3 +123,15 @@ TEST(Material, ModuliOfTheRubber) {
   EXPECT_NE(why.find("Poisson"), std::string::npos);
   EXPECT_FALSE((IsotropicMaterial{0.0, 0.3}).IsValid());
 }
+
+// The closed-form isotropic blocks against the general B^T D B product.
+TEST(Element, IsotropicKernelMatchesTheGeneralProduct) {
+  const auto x10 = curved_tet10(11);
+  const Eigen::MatrixXd fast = element_stiffness(ElementType::tet10, x10, kRubber);
+  const Eigen::MatrixXd general = element_stiffness(ElementType::tet10, x10, kRubber.elasticity_matrix());
+  EXPECT_LT((fast - general).norm(), 1e-12 * general.norm());
+  const std::vector<Eigen::Vector3d> x4(x10.begin(), x10.begin() + 4);
+  EXPECT_LT((element_stiffness(ElementType::tet4, x4, kRubber) -
+             element_stiffness(ElementType::tet4, x4, kRubber.elasticity_matrix())).norm(),
+            1e-12 * element_stiffness(ElementType::tet4, x4, kRubber).norm());
+}

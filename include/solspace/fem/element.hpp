@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "solspace/fem/material.hpp"
 #include "solspace/fem/mesh.hpp"
 
 namespace solspace::fem {
@@ -13,6 +14,15 @@ namespace solspace::fem {
 // exact) or 30x30 for tet10 (four-point rule, exact for straight edges; the
 // same rule as Abaqus C3D10). Throws MeshError when the element is inverted
 // or degenerate at an integration point.
+//
+// The isotropic overloads use the closed form of the node-pair blocks; the
+// general one takes any 6x6 elasticity matrix (Voigt order) and serves as the
+// cross-check.
+Eigen::MatrixXd element_stiffness(ElementType type, std::span<const Eigen::Vector3d> coords,
+                                  const IsotropicMaterial& material);
+// Into `k` (resized), without allocating when `k` already has the size.
+void element_stiffness(ElementType type, std::span<const Eigen::Vector3d> coords, const IsotropicMaterial& material,
+                       Eigen::MatrixXd& k);
 Eigen::MatrixXd element_stiffness(ElementType type, std::span<const Eigen::Vector3d> coords,
                                   const Eigen::Matrix<double, 6, 6>& elasticity);
 
