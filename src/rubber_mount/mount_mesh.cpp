@@ -1,0 +1,258 @@
+#include "solspace/rubber_mount/mount_mesh.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <gmsh.h>
+
+#include "solspace/fem/error.hpp"
+#include "solspace/fem/gmsh_session.hpp"
+
+namespace solspace::rubber_mount {
+
+bool MountMeshOptions::IsValid(std::string* why) const {
+  if (!(std::isfinite(size) && size > 0.0)) {
+    if (why) *why = fmt::format("mesh size must be positive (got {})", size);
+    return false;
+  }
+  if (!(corner_size_ratio > 0.0 && corner_size_ratio <= 1.0)) {
+    if (why) *why = fmt::format("corner_size_ratio must lie in (0, 1] (got {})", corner_size_ratio);
+    return false;
+  }
+  if (!(layer_grading >= 1.0 && layer_grading <= 3.0)) {
+    if (why) *why = fmt::format("layer_grading must lie in [1, 3] (got {})", layer_grading);
+    return false;
+  }
+  if (layers < 0) {
+    if (why) *why = fmt::format("layers must be 0 (automatic) or positive (got {})", layers);
+    return false;
+  }
+  return true;
+}
+
+int MountMeshOptions::layer_count(const MountGeometry& g) const {
+  if (layers > 0) return layers;
+  return std::max(2, static_cast<int>(std::ceil(g.t / 2 / (2.0 * size) - 1e-9)));
+}
+
+namespace {
+
+namespace occ = gmsh::model::occ;
+using DimTags = gmsh::vectorpair;
+
+int rectangle(double x0, double z0, double x1, double z1) { return occ::addRectangle(x0, z0, 0.0, x1 - x0, z1 - z0); }
+int disk(double r) { return occ::addDisk(0.0, 0.0, 0.0, r, r); }
+
+DimTags intersect(const DimTags& a, const DimTags& b) {
+  DimTags out;
+  std::vector<DimTags> map;
+  occ::intersect(a, b, out, map);
+  return out;
+}
+DimTags cut(const DimTags& a, const DimTags& b) {
+  DimTags out;
+  std::vector<DimTags> map;
+  occ::cut(a, b, out, map);
+  return out;
+}
+DimTags fuse(const DimTags& a, const DimTags& b) {
+  DimTags out;
+  std::vector<DimTags> map;
+  occ::fuse(a, b, out, map);
+  return out;
+}
+void append(DimTags& to, const DimTags& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+// The section in the OCC xy-plane, with OCC's y as the mount's z.
+struct Section {
+  DimTags rubber, housing, core;
+};
+
+Section build_section(const MountGeometry& g, bool one_quadrant) {
+  const double r = g.D / 2;
+  const double a = g.h1 / 2, b = g.h2 / 2;  // half height of the horizontal arm, half width of the vertical one
+  const double big = r + 1.0;               // beyond the bore, clipped by the disks
+  Section s;
+  // Core: the two arms, each cut off at its tip radius.
+  const DimTags horizontal = intersect({{2, rectangle(-big, -a, big, a)}}, {{2, disk(r - g.g_x)}});
+  const DimTags vertical = intersect({{2, rectangle(-b, -big, b, big)}}, {{2, disk(r - g.g_z)}});
+  s.core = fuse(horizontal, vertical);
+  // Per quadrant: the L-shaped layer and the lug it is bonded to.
+  DimTags lugs;
+  for (int qx = one_quadrant ? 1 : -1; qx <= 1; qx += 2)
+    for (int qz = one_quadrant ? 1 : -1; qz <= 1; qz += 2) {
+      auto box = [&](double x0, double z0, double x1, double z1) {  // a rectangle given in quadrant I, mirrored
+        const double xa = qx * x0, xb = qx * x1, za = qz * z0, zb = qz * z1;
+        return rectangle(std::min(xa, xb), std::min(za, zb), std::max(xa, xb), std::max(za, zb));
+      };
+      const DimTags on_horizontal = intersect({{2, box(b, a, big, a + g.t_l1)}}, {{2, disk(r - g.g_x)}});
+      const DimTags on_vertical = intersect({{2, box(b, a, b + g.t_l2, big)}}, {{2, disk(r - g.g_z)}});
+      DimTags layer = fuse(on_horizontal, on_vertical);
+      if (g.r_c > 0.0) layer = cut(layer, {{2, disk(g.r_c)}});
+      append(s.rubber, layer);
+      append(lugs, intersect({{2, box(b + g.t_l2, a + g.t_l1, big, big)}}, {{2, disk(r)}}));
+    }
+  s.housing = cut({{2, disk(r + 5.0)}}, {{2, disk(r)}});
+  append(s.housing, lugs);
+  return s;
+}
+
+std::set<int> boundary_curves(const std::vector<int>& faces) {
+  std::set<int> curves;
+  for (int f : faces) {
+    DimTags b;
+    gmsh::model::getBoundary({{2, f}}, b, /*combined=*/false, /*oriented=*/false, /*recursive=*/false);
+    for (const auto& c : b) curves.insert(std::abs(c.second));
+  }
+  return curves;
+}
+
+std::vector<int> tags_of(const std::vector<DimTags>& map, std::size_t first, std::size_t count) {
+  std::vector<int> tags;
+  for (std::size_t i = first; i < first + count; ++i)
+    for (const auto& p : map[i]) tags.push_back(p.second);
+  std::sort(tags.begin(), tags.end());
+  tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+  return tags;
+}
+
+}  // namespace
+
+MountMesh build_mount_mesh(const MountGeometry& g, const MountMeshOptions& options) {
+  std::string why;
+  if (!g.IsValid(&why)) throw std::invalid_argument("build_mount_mesh: invalid geometry: " + why);
+  if (!options.IsValid(&why)) throw std::invalid_argument("build_mount_mesh: " + why);
+  const auto t0 = std::chrono::steady_clock::now();
+  MountMesh out;
+  out.half_model = options.half_model;
+  out.one_quadrant = options.one_quadrant;
+  const int layers = options.layer_count(g);  // per half
+
+  fem::GmshSession session;
+  out.wait_seconds = session.wait_seconds();
+  std::vector<int> housing_surfaces, core_surfaces;
+  session.run("building and meshing the rubber mount", [&] {
+    const Section s = build_section(g, options.one_quadrant);
+    // Fragment everything so that shared edges become single curves.
+    DimTags all = s.rubber;
+    append(all, s.housing);
+    append(all, s.core);
+    DimTags fragments;
+    std::vector<DimTags> map;
+    occ::fragment(all, {}, fragments, map);
+    occ::synchronize();
+    const auto rubber = tags_of(map, 0, s.rubber.size());
+    const auto housing = tags_of(map, s.rubber.size(), s.housing.size());
+    const auto core = tags_of(map, s.rubber.size() + s.housing.size(), s.core.size());
+    for (int f : rubber)
+      if (std::binary_search(housing.begin(), housing.end(), f) || std::binary_search(core.begin(), core.end(), f))
+        throw fem::MeshError("the rubber section overlaps a metal part");
+    const auto rubber_curves = boundary_curves(rubber);
+    const auto housing_curves = boundary_curves(housing);
+    const auto core_curves = boundary_curves(core);
+    std::set<int> bonded_housing, bonded_core;
+    for (int c : rubber_curves) {
+      if (housing_curves.count(c)) bonded_housing.insert(c);
+      if (core_curves.count(c)) bonded_core.insert(c);
+    }
+    if (bonded_housing.empty() || bonded_core.empty())
+      throw fem::MeshError("the rubber is not bonded to both metal parts");
+    // Only the rubber is meshed: drop the metal faces, keep their curves.
+    DimTags metal;
+    for (int f : housing) metal.push_back({2, f});
+    for (int f : core) metal.push_back({2, f});
+    occ::remove(metal, /*recursive=*/false);
+    DimTags sources;
+    for (int f : rubber) sources.push_back({2, f});
+    // The mount's y is OCC's -z, so that extruding along -z gives y >= 0 (a
+    // proper rotation of the axes, keeping the elements' orientation).
+    DimTags extruded;
+    // Layers along the axis, graded towards the free end faces where the
+    // layers bulge: geometric heights with ratio layer_grading.
+    std::vector<int> counts(static_cast<std::size_t>(layers), 1);
+    std::vector<double> heights;
+    {
+      double total = 0.0, h = 1.0;
+      std::vector<double> w;
+      for (int i = 0; i < layers; ++i, h /= options.layer_grading) w.push_back(h);
+      for (double x : w) total += x;
+      double acc = 0.0;
+      for (double x : w) heights.push_back((acc += x) / total);
+      heights.back() = 1.0;
+    }
+    occ::extrude(sources, 0.0, 0.0, -g.t / 2, extruded, counts, heights, /*recombine=*/false);
+    if (!options.half_model) occ::extrude(sources, 0.0, 0.0, g.t / 2, extruded, counts, heights, false);
+    occ::synchronize();
+    // A side surface of the extrusion contains the curve it was swept from.
+    DimTags surfaces;
+    gmsh::model::getEntities(surfaces, 2);
+    for (const auto& [dim, tag] : surfaces) {
+      if (std::binary_search(rubber.begin(), rubber.end(), tag)) continue;  // a source face (mid-plane or end)
+      DimTags b;
+      gmsh::model::getBoundary({{dim, tag}}, b, false, false, false);
+      for (const auto& c : b) {
+        if (bonded_housing.count(std::abs(c.second))) housing_surfaces.push_back(tag);
+        if (bonded_core.count(std::abs(c.second))) core_surfaces.push_back(tag);
+      }
+    }
+    // Refine towards the corners of the rubber section, where the bonded
+    // lines meet free surfaces and the stress is singular.
+    if (options.corner_size_ratio < 1.0) {
+      std::set<int> corner_points;
+      for (int f : rubber) {
+        DimTags pts;
+        gmsh::model::getBoundary({{2, f}}, pts, false, false, /*recursive=*/true);
+        for (const auto& p : pts)
+          if (p.first == 0) corner_points.insert(std::abs(p.second));
+      }
+      const int distance = gmsh::model::mesh::field::add("Distance");
+      gmsh::model::mesh::field::setNumbers(distance, "PointsList", std::vector<double>(corner_points.begin(), corner_points.end()));
+      const int threshold = gmsh::model::mesh::field::add("Threshold");
+      const double layer = std::min(g.t_l1, g.t_l2);
+      gmsh::model::mesh::field::setNumber(threshold, "InField", distance);
+      gmsh::model::mesh::field::setNumber(threshold, "SizeMin", options.size * options.corner_size_ratio);
+      gmsh::model::mesh::field::setNumber(threshold, "SizeMax", options.size);
+      gmsh::model::mesh::field::setNumber(threshold, "DistMin", 0.1 * layer);
+      gmsh::model::mesh::field::setNumber(threshold, "DistMax", 1.0 * layer);
+      gmsh::model::mesh::field::setAsBackgroundMesh(threshold);
+      gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    }
+    gmsh::option::setNumber("Mesh.MeshSizeMax", options.size);
+    gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay in the section
+    gmsh::model::mesh::generate(3);
+    if (options.element == fem::ElementType::tet10) gmsh::model::mesh::setOrder(2);
+  });
+  fem::GmshVolumeMesh volume = session.volume_mesh(options.element);
+  std::set<int> housing_nodes, core_nodes;
+  for (int s : housing_surfaces)
+    for (int n : session.surface_nodes(volume, s)) housing_nodes.insert(n);
+  for (int s : core_surfaces)
+    for (int n : session.surface_nodes(volume, s)) core_nodes.insert(n);
+  out.mesh = std::move(volume.mesh);
+  for (auto& x : out.mesh.nodes) x = Eigen::Vector3d(x.x(), -x.z(), x.y());
+  std::vector<int> shared;
+  std::set_intersection(housing_nodes.begin(), housing_nodes.end(), core_nodes.begin(), core_nodes.end(),
+                        std::back_inserter(shared));
+  if (!shared.empty())
+    throw fem::MeshError(fmt::format("{} rubber nodes touch both metal parts: a layer has no thickness", shared.size()));
+  out.housing_nodes.assign(housing_nodes.begin(), housing_nodes.end());
+  out.core_nodes.assign(core_nodes.begin(), core_nodes.end());
+  if (options.half_model) {
+    const double tol = 1e-9 * g.D;
+    for (std::size_t i = 0; i < out.mesh.nodes.size(); ++i) {
+      const int n = static_cast<int>(i);
+      if (std::abs(out.mesh.nodes[i].y()) < tol && !housing_nodes.count(n) && !core_nodes.count(n))
+        out.symmetry_nodes.push_back(n);
+    }
+  }
+  out.mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace solspace::rubber_mount
