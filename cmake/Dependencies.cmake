@@ -26,14 +26,6 @@ add_library(solspace_gmsh INTERFACE)
 target_include_directories(solspace_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(solspace_gmsh INTERFACE ${GMSH_LIBRARY})
 
-# METIS (nested-dissection ordering for the finite-element solver, through
-# Eigen's MetisSupport).
-find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
-find_library(METIS_LIBRARY metis REQUIRED)
-add_library(solspace_metis INTERFACE)
-target_include_directories(solspace_metis SYSTEM INTERFACE ${METIS_INCLUDE_DIR})
-target_link_libraries(solspace_metis INTERFACE ${METIS_LIBRARY})
-
 if(SOLSPACE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -23,21 +23,17 @@ void ensure_initialized() {
   if (initialized) return;
   gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
   gmsh::option::setNumber("General.Terminal", 0);
+  // gmsh's API sets AbortOnError = 2: errors throw. But some are raised inside
+  // OpenMP regions (2D meshing), where an exception cannot leave and the
+  // process terminates. With 0, errors are only logged; run() turns logged
+  // errors into MeshError.
+  gmsh::option::setNumber("General.AbortOnError", 0);
   gmsh::option::setNumber("General.Verbosity", 1);  // errors only
   gmsh::option::setNumber("General.NumThreads", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads1D", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
   initialized = true;
-}
-
-std::string last_gmsh_error() {
-  std::string err;
-  try {
-    gmsh::logger::getLastError(err);
-  } catch (...) {
-  }
-  return err;
 }
 
 }  // namespace
@@ -61,15 +57,36 @@ GmshSession::~GmshSession() {
 }
 
 void GmshSession::run(const std::string& what, const std::function<void()>& body) {
+  std::vector<std::string> errors;
   try {
+    gmsh::logger::start();
     body();
   } catch (const std::string& message) {
-    throw MeshError(fmt::format("gmsh failed while {}: {}", what, message));
+    errors.push_back(message);
   } catch (const MeshError&) {
+    stop_logger();
     throw;
   } catch (const std::exception& e) {
-    const auto detail = last_gmsh_error();
-    throw MeshError(fmt::format("gmsh failed while {}: {}{}", what, e.what(), detail.empty() ? "" : " (" + detail + ")"));
+    errors.push_back(e.what());
+  }
+  std::vector<std::string> log;
+  try {
+    gmsh::logger::get(log);
+  } catch (...) {
+  }
+  stop_logger();
+  for (const auto& line : log)
+    if (line.rfind("Error", 0) == 0) errors.push_back(line);
+  if (errors.empty()) return;
+  std::string joined;
+  for (const auto& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+  throw MeshError(fmt::format("gmsh failed while {}: {}", what, joined));
+}
+
+void GmshSession::stop_logger() {
+  try {
+    gmsh::logger::stop();
+  } catch (...) {
   }
 }
 

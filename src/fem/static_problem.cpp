@@ -1,14 +1,9 @@
 #include "solspace/fem/static_problem.hpp"
 
 #include <chrono>
-#include <optional>
-#include <string_view>
 #include <cmath>
 #include <stdexcept>
 
-#include <iostream>  // Eigen's MetisSupport uses std::cerr without including it
-
-#include <Eigen/MetisSupport>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Eigen/Geometry>
@@ -18,14 +13,6 @@
 #include "solspace/fem/error.hpp"
 
 namespace solspace::fem {
-
-std::string to_string(Ordering ordering) { return ordering == Ordering::metis ? "metis" : "amd"; }
-
-std::optional<Ordering> parse_ordering(std::string_view name) {
-  if (name == "metis") return Ordering::metis;
-  if (name == "amd") return Ordering::amd;
-  return std::nullopt;
-}
 
 std::string to_string(RigidDof dof) {
   static const char* names[] = {"ux", "uy", "uz", "rx", "ry", "rz"};
@@ -307,13 +294,13 @@ Eigen::MatrixXd factor_and_solve(const SparseMatrix& k, const Eigen::MatrixXd& r
   return x;
 }
 
+// Eigen's simplicial LDL^T with approximate-minimum-degree ordering: no
+// random numbers anywhere (METIS's ordering draws from the C library's rand(),
+// which gmsh's meshing also uses, so concurrent use made meshes depend on timing).
 Eigen::MatrixXd factor_and_solve(const SparseMatrix& k, const Eigen::MatrixXd& rhs, const SystemBuilder& sys,
                                  const SolverOptions& options, SolveSummary& summary) {
-  if (options.ordering == Ordering::metis)
-    return factor_and_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::MetisOrdering<int>>>(
-        k, rhs, sys, options, summary);
-  return factor_and_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>>(
-      k, rhs, sys, options, summary);
+  return factor_and_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>>(k, rhs, sys,
+                                                                                                     options, summary);
 }
 
 void check_options(const SolverOptions& options) {

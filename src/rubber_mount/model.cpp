@@ -90,7 +90,7 @@ void RubberMountModel::evaluate(const Matrix& designs, EvaluationBatch& out) con
 Model make_rubber_mount_model(const ModelContext& context) {
   const TomlReader r(context.model_table, context.file, "[model]");
   r.reject_unknown_keys({"type", "mesh_size", "corner_size_ratio", "layers", "element", "youngs_modulus",
-                         "poisson_ratio", "ordering", "reference"});
+                         "poisson_ratio", "reference"});
   RubberMountOptions o;
   o.mesh.size = r.number_or("mesh_size", o.mesh.size);
   o.mesh.corner_size_ratio = r.number_or("corner_size_ratio", o.mesh.corner_size_ratio);
@@ -103,10 +103,6 @@ Model make_rubber_mount_model(const ModelContext& context) {
   else r.fail("element", fmt::format("expected \"tet10\" or \"tet4\", got \"{}\"", element));
   o.material.youngs_modulus = r.number_or("youngs_modulus", o.material.youngs_modulus);
   o.material.poisson_ratio = r.number_or("poisson_ratio", o.material.poisson_ratio);
-  const std::string ordering = r.string_or("ordering", "metis");
-  const auto parsed = fem::parse_ordering(ordering);
-  if (!parsed) r.fail("ordering", fmt::format("expected \"metis\" or \"amd\", got \"{}\"", ordering));
-  o.solver.ordering = *parsed;
   if (const toml::table* ref = r.optional_table("reference")) {
     const TomlReader rr(*ref, context.file, "[model.reference]");
     rr.reject_unknown_keys(MountGeometry::parameter_names());
@@ -125,17 +121,6 @@ Model make_rubber_mount_model(const ModelContext& context) {
                                    context.file, v.name, v.unit));
     names.push_back(v.name);
   }
-  if (context.qoi_tables) {
-    const std::vector<std::string> outputs = {"c_x", "c_z", "c_ry"};
-    for (const auto& node : *context.qoi_tables) {
-      const auto* t = node.as_table();
-      if (!t) continue;
-      const auto* n = t->get_as<std::string>("name");
-      if (n && std::find(outputs.begin(), outputs.end(), n->get()) == outputs.end())
-        throw InputError(fmt::format("{}: [[qoi]] '{}' is not computed by the rubber_mount model; it computes c_x, c_z and c_ry",
-                                     toml_where(context.file, *t), n->get()));
-    }
-  }
   try {
     return RubberMountModel(std::move(o), names);
   } catch (const InputError& e) {
@@ -146,7 +131,8 @@ Model make_rubber_mount_model(const ModelContext& context) {
 ModelType rubber_mount_model_type() {
   return {"rubber_mount",
           "finite-element bonded rubber mount (gmsh + quadratic tetrahedra): c_x, c_z [kN/mm], c_ry [N m/deg]",
-          make_rubber_mount_model};
+          make_rubber_mount_model,
+          {}};
 }
 
 }  // namespace solspace::rubber_mount

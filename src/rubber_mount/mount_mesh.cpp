@@ -220,11 +220,18 @@ MountMesh build_mount_mesh(const MountGeometry& g, const MountMeshOptions& optio
       gmsh::model::mesh::field::setNumber(threshold, "DistMax", 1.0 * layer);
       gmsh::model::mesh::field::setAsBackgroundMesh(threshold);
       gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    } else {
+      gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
     }
     gmsh::option::setNumber("Mesh.MeshSizeMax", options.size);
     gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
     gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    // gmsh's options are global: set every one this mesh depends on.
     gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay in the section
+    gmsh::option::setNumber("Mesh.RandomFactor", 1e-9);
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
+    gmsh::option::setNumber("Mesh.SecondOrderLinear", 0);  // mid-edge nodes on the curved bore and relief
+    gmsh::option::setNumber("Mesh.HighOrderOptimize", 0);
     gmsh::model::mesh::generate(3);
     if (options.element == fem::ElementType::tet10) gmsh::model::mesh::setOrder(2);
   });

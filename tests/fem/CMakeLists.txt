@@ -1,3 +1,3 @@
-solspace_test(test_fem
-  SOURCES test_element.cpp test_static_problem.cpp test_closed_form.cpp test_gmsh_session.cpp
+solspace_test(fem_tests
+  SOURCES element_test.cpp static_problem_test.cpp closed_form_test.cpp gmsh_session_test.cpp
   DEPS solspace::fem solspace_gmsh)

@@ -5,8 +5,9 @@
 // fresh model that it removes at the end. Meshing is therefore serialised,
 // while the finite-element solves that follow run in parallel outside it.
 //
-// gmsh reports errors by throwing std::string; the session's calls turn them
-// into MeshError.
+// gmsh errors (thrown strings or logged "Error" messages) become MeshError;
+// gmsh is configured never to throw from inside its OpenMP regions, where an
+// exception would terminate the process.
 #include <cstddef>
 #include <functional>
 #include <mutex>
@@ -32,7 +33,8 @@ class GmshSession {
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
 
-  // Runs `body` (gmsh calls); a gmsh error becomes MeshError with `what` as context.
+  // Runs `body` (gmsh calls); a gmsh error, thrown or logged, becomes
+  // MeshError with `what` as context.
   void run(const std::string& what, const std::function<void()>& body);
 
   // The tetrahedra of the current model (after mesh generation, and setOrder(2) for tet10).
@@ -44,6 +46,7 @@ class GmshSession {
   double wait_seconds() const { return wait_seconds_; }
 
  private:
+  static void stop_logger();
   std::unique_lock<std::mutex> lock_;
   double wait_seconds_ = 0.0;
 };

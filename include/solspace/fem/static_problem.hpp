@@ -14,8 +14,6 @@
 // builds and factorises the system each time and keeps no state, so one
 // problem can be solved from several threads.
 #include <array>
-#include <optional>
-#include <string_view>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,14 +30,9 @@ namespace solspace::fem {
 enum class RigidDof { ux = 0, uy = 1, uz = 2, rx = 3, ry = 4, rz = 5 };
 std::string to_string(RigidDof dof);
 
-// Fill-reducing ordering of the sparse LDL^T factorisation (Eigen's
-// SimplicialLDLT): nested dissection (METIS) or approximate minimum degree.
-enum class Ordering { metis, amd };
-std::string to_string(Ordering ordering);
-std::optional<Ordering> parse_ordering(std::string_view name);
-
+// The direct solver is Eigen's SimplicialLDLT with approximate-minimum-degree
+// ordering.
 struct SolverOptions {
-  Ordering ordering = Ordering::metis;
   // The LDL^T factorisation is rejected when its smallest pivot is below this
   // fraction of the largest (or not positive): the system is singular or too
   // ill-conditioned to trust.

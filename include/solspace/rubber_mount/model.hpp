@@ -13,7 +13,6 @@
 // element = "tet10"          # or "tet4" (locks; for comparison only)
 // youngs_modulus = 2.06      # MPa
 // poisson_ratio = 0.422
-// ordering = "metis"         # or "amd"
 // [model.reference]          # override reference values of parameters
 // g_z = 2.45
 //

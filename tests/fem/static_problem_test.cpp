@@ -118,23 +118,6 @@ TEST(StaticProblem, CondensedStiffnessMatchesLoadControlledSolve) {
   EXPECT_NEAR(held.rigid_body_stiffness(b, only_ry)(0, 0), k(4, 4), 1e-9 * k(4, 4));
 }
 
-// The two fill-reducing orderings give the same answer.
-TEST(StaticProblem, OrderingsAgree) {
-  const Mesh m = box_mesh({0, 0, 0}, {3, 2, 1}, {3, 2, 2}, ElementType::tet10);
-  StaticProblem p(m, kRubber);
-  p.fix(nodes_at(m, 2, 0.0));
-  const int plate = p.add_rigid_body("plate", Eigen::Vector3d(1, 1, 1), nodes_at(m, 2, 1.0));
-  const std::array<RigidDof, 3> dofs = {RigidDof::ux, RigidDof::uz, RigidDof::ry};
-  SolverOptions metis, amd;
-  amd.ordering = Ordering::amd;
-  const Eigen::MatrixXd a = p.rigid_body_stiffness(plate, dofs, metis);
-  const Eigen::MatrixXd b = p.rigid_body_stiffness(plate, dofs, amd);
-  EXPECT_LT((a - b).norm(), 1e-10 * a.norm());
-  EXPECT_EQ(parse_ordering("amd"), Ordering::amd);
-  EXPECT_EQ(parse_ordering(to_string(Ordering::metis)), Ordering::metis);
-  EXPECT_FALSE(parse_ordering("cholmod").has_value());
-}
-
 TEST(StaticProblem, UnsupportedModelIsASingularSystemError) {
   const Mesh m = box_mesh({0, 0, 0}, {1, 1, 1}, {2, 2, 2}, ElementType::tet10);
   StaticProblem free_body(m, kRubber);

@@ -61,6 +61,33 @@ TEST(GmshSession, GmshErrorsBecomeMeshErrors) {
   EXPECT_THROW((void)session.volume_mesh(ElementType::tet10), MeshError);  // nothing meshed yet
 }
 
+// An error raised inside gmsh's 2D mesher, which runs in an OpenMP region: a
+// Delaunay triangulation without its random perturbation fails on the
+// collinear and cocircular points of an L made of two rectangles. It must
+// come back as MeshError instead of terminating the process.
+TEST(GmshSession, MesherErrorsInsideOpenMpRegionsAreMeshErrors) {
+  GmshSession session;
+  try {
+    session.run("meshing an L", [] {
+      gmsh::vectorpair out;
+      std::vector<gmsh::vectorpair> map;
+      const int a = gmsh::model::occ::addRectangle(0, 0, 0, 10, 1);
+      const int b = gmsh::model::occ::addRectangle(0, 0, 0, 1, 10);
+      gmsh::model::occ::fuse({{2, a}}, {{2, b}}, out, map);
+      gmsh::model::occ::synchronize();
+      gmsh::option::setNumber("Mesh.RandomFactor", 0.0);
+      gmsh::option::setNumber("Mesh.Algorithm", 6);
+      gmsh::option::setNumber("Mesh.MeshSizeMax", 0.5);
+      gmsh::model::mesh::generate(2);
+    });
+    ADD_FAILURE() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("meshing an L"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Error:"), std::string::npos) << e.what();
+  }
+  gmsh::option::setNumber("Mesh.RandomFactor", 1e-9);  // gmsh's default, for later sessions
+}
+
 TEST(GmshSession, ConcurrentSessionsAreSerialised) {
   std::vector<double> volumes(4, 0.0);
   std::vector<std::thread> threads;
