@@ -1,5 +1,6 @@
 #include "solspace/fem/static_problem.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -341,6 +342,8 @@ int StaticProblem::add_rigid_body(std::string name, const Eigen::Vector3d& refer
   for (int n : nodes)
     if (n < 0 || static_cast<std::size_t>(n) >= mesh_->node_count())
       throw std::out_of_range(fmt::format("add_rigid_body '{}': no node {}", name, n));
+  std::sort(nodes.begin(), nodes.end());  // a node listed twice would count twice in the reactions
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   RigidBody b;
   b.name = std::move(name);
   b.reference = reference_point;

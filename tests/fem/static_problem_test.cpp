@@ -63,7 +63,10 @@ TEST(StaticProblem, ReactionsBalanceTheLoad) {
   const auto base = nodes_at(m, 2, 0.0);
   p.fix(base);
   const Eigen::Vector3d ref(2, 1.5, 2);
-  const int plate = p.add_rigid_body("plate", ref, nodes_at(m, 2, 2.0));
+  auto top = nodes_at(m, 2, 2.0);
+  auto twice = top;
+  twice.insert(twice.end(), top.begin(), top.end());  // listed twice: must still count once
+  const int plate = p.add_rigid_body("plate", ref, twice);
   const Eigen::Vector3d force(3.0, -1.0, 5.0), moment(0.5, 2.0, -1.5);
   p.load_rigid(plate, force, moment);
   const auto s = p.solve();
