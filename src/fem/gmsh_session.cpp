@@ -7,6 +7,14 @@
 
 #include "solspace/fem/error.hpp"
 
+// gmsh 4.8 leaks memory in its OpenCASCADE extrusion (the attributes of the
+// swept entities) and when a Delaunay triangulation fails. LeakSanitizer
+// would fail every program that meshes; these leaks are gmsh's, so every
+// program linking this file tells LeakSanitizer to ignore allocations made
+// inside gmsh and OpenCASCADE. Unused outside sanitizer builds.
+extern "C" const char* __lsan_default_suppressions();
+extern "C" const char* __lsan_default_suppressions() { return "leak:libgmsh.so\nleak:libTKernel.so\n"; }
+
 namespace solspace::fem {
 namespace {
 
