@@ -97,8 +97,8 @@ TEST(RubberMountModel, BadInputIsAnInputErrorNamingTheField) {
   EXPECT_NE(e.find("c_y"), std::string::npos) << e;
 }
 
-// An impossible geometry and an untrustworthy solve fail those designs with
-// their reasons; the other designs of the batch are unaffected.
+// An impossible geometry, a mesh failure and an untrustworthy solve fail
+// those designs with their reasons; the other designs are unaffected.
 TEST(RubberMountModel, FailuresAreRecordedWithTheirReasons) {
   const auto lp = load_problem_from_string(problem_text(variable("h1", 5, 40, 17)), "mount.toml");
   Matrix x(2, 1);
@@ -110,6 +110,17 @@ TEST(RubberMountModel, FailuresAreRecordedWithTheirReasons) {
   EXPECT_FALSE(out.ok(0));
   EXPECT_NE(out.errors[0].find("invalid mount geometry"), std::string::npos) << out.errors[0];
   EXPECT_TRUE(out.ok(1)) << out.errors[1];
+
+  // A clearance below OpenCASCADE's tolerance: valid on paper, but the arm's
+  // tip merges with the bore, and the mesh finds rubber nodes on both parts.
+  const auto lp2 = load_problem_from_string(problem_text(variable("g_x", 1e-9, 2, 0.59)), "mount.toml");
+  Matrix gap(2, 1);
+  gap << 1e-8, 0.59;
+  const auto meshed = lp2.model.evaluate(gap);
+  ASSERT_FALSE(meshed.ok(0));
+  EXPECT_NE(meshed.errors[0].find("rubber mount FE model failed"), std::string::npos) << meshed.errors[0];
+  EXPECT_NE(meshed.errors[0].find("touch both metal parts"), std::string::npos) << meshed.errors[0];
+  EXPECT_TRUE(meshed.ok(1)) << meshed.errors[1];
 
   rubber_mount::RubberMountOptions strict;
   strict.solver.min_pivot_ratio = 0.5;  // rejects every factorisation
