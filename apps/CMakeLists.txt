@@ -9,6 +9,7 @@ target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nloh
   solspace::models
   solspace::vibration
   solspace::problem
+  solspace::component
   solspace::report
   solspace::workflow
 )
