@@ -11,6 +11,7 @@ target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nloh
   solspace::mbs
   solspace::rammer
   solspace::problem
+  solspace::component
   solspace::report
   solspace::workflow
 )

@@ -7,6 +7,7 @@
 #include "solspace/models/registry.hpp"
 #include "solspace/problem/load.hpp"
 #include "solspace/rammer/rammer_model.hpp"
+#include "solspace/rubber_mount/model.hpp"
 
 namespace solspace {
 
@@ -17,6 +18,7 @@ void register_builtin_models() {
     register_model_type({"command", "an external program behind a CSV file protocol", make_command_model, {}});
     register_model_type({"rammer", "the vibratory rammer: planar multibody model, dynamic and static load case",
                          rammer::make_rammer_model, {}});
+    register_model_type(rubber_mount::rubber_mount_model_type());
   });
 }
 
