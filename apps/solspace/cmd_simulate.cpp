@@ -22,18 +22,11 @@ struct SimulateOptions {
   std::string output;
 };
 
-std::string series_csv(const rammer::RammerEvaluation& e) {
-  const rammer::RammerTimeSeries& s = e.dynamics.series;
-  CsvWriter w({"time", "crank_angle", "in_window", "a_x", "a_z", "a_wx", "a_wz", "body_x", "body_z", "body_pitch",
-               "top_x", "top_z", "top_pitch", "plate_x", "plate_z", "soil_force"});
-  const double start = e.dynamics.window_start, end = e.dynamics.ok ? e.dynamics.simulated_time : -1.0;
-  for (std::size_t i = 0; i < s.time.size(); ++i) {
-    const double t = s.time[i];
-    w.field(t).field(s.crank_angle[i]).field(static_cast<long long>(t > start + 1e-12 && t <= end + 1e-12));
-    w.field(s.a_x[i]).field(s.a_z[i]).field(s.a_wx[i]).field(s.a_wz[i]);
-    w.field(s.body_x[i]).field(s.body_z[i]).field(s.body_pitch[i]);
-    w.field(s.top_x[i]).field(s.top_z[i]).field(s.top_pitch[i]);
-    w.field(s.plate_x[i]).field(s.plate_z[i]).field(s.soil_force[i]);
+std::string series_csv(const TimeSeries& s) {
+  CsvWriter w(s.names);
+  const std::size_t rows = s.columns.empty() ? 0 : s.columns[0].size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (const auto& c : s.columns) w.field(c[i]);
     w.end_row();
   }
   return w.str();
@@ -50,7 +43,7 @@ int run_simulate(const SimulateOptions& o) {
   rammer::DynamicOptions dopt;
   dopt.record = true;
   const rammer::RammerEvaluation e = model->evaluate_design(x, dopt);
-  if (!o.output.empty() && !e.dynamics.series.time.empty()) write_file_atomically(o.output, series_csv(e));
+  if (!o.output.empty() && !e.dynamics.series.time.empty()) write_file_atomically(o.output, series_csv(rammer::recorded_series(e)));
 
   fmt::print("problem: {}\ndesign: {}{}\n\n", p.name, o.design, o.set.empty() ? "" : " (modified with --set)");
   std::vector<std::vector<std::string>> rows;

@@ -86,6 +86,32 @@ RammerEvaluation RammerModel::evaluate_design(std::span<const double> design, co
   return e;
 }
 
+TimeSeries RammerModel::time_series(std::span<const double> design) const {
+  DynamicOptions options;
+  options.record = true;
+  return recorded_series(evaluate_design(design, options));
+}
+
+TimeSeries recorded_series(const RammerEvaluation& e) {
+  const RammerTimeSeries& s = e.dynamics.series;
+  if (s.time.empty()) throw RuntimeError(fmt::format("rammer: no time series: {}", e.failure));
+  TimeSeries ts;
+  const double start = e.dynamics.window_start, end = e.dynamics.ok ? e.dynamics.simulated_time : -1.0;
+  std::vector<double> in_window(s.time.size());
+  for (std::size_t i = 0; i < s.time.size(); ++i) in_window[i] = s.time[i] > start + 1e-12 && s.time[i] <= end + 1e-12;
+  ts.names = {"time", "crank_angle", "in_window", "a_x", "a_z", "a_wx", "a_wz", "body_x", "body_z", "body_pitch",
+              "top_x", "top_z", "top_pitch", "plate_x", "plate_z", "soil_force"};
+  ts.units = {"s", "deg", "", "m/s^2", "m/s^2", "m/s^2", "m/s^2", "m", "m", "deg", "m", "m", "deg", "m", "m", "N"};
+  ts.columns = {s.time, s.crank_angle, in_window, s.a_x, s.a_z, s.a_wx, s.a_wz, s.body_x, s.body_z, s.body_pitch,
+                s.top_x, s.top_z, s.top_pitch, s.plate_x, s.plate_z, s.soil_force};
+  ts.note = e.ok ? fmt::format("Holding-point accelerations in the rammer's local frame; a_w* are Wh-weighted (ISO 5349-1). "
+                               "Settled after {} crank cycles; the QoIs use the window of {} cycles from t = {:.3f} s "
+                               "(a_hv = {:.3g} m/s^2).",
+                               e.dynamics.settle_cycles, e.dynamics.window_cycles, e.dynamics.window_start, e.dynamics.a_hv)
+                 : fmt::format("The run failed: {}", e.failure);
+  return ts;
+}
+
 void RammerModel::evaluate(const Matrix& designs, EvaluationBatch& out) const {
   for (Eigen::Index i = 0; i < designs.rows(); ++i) {
     const auto row = static_cast<std::size_t>(i);

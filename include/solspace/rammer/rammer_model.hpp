@@ -56,11 +56,20 @@ class RammerModel {
   // One design, with the full results of both load cases. Each dynamic run
   // starts from the design's own static equilibrium.
   RammerEvaluation evaluate_design(std::span<const double> design, const DynamicOptions& options = {}) const;
+  // The recorded signals of one design's dynamic run (solspace simulate, the
+  // report's time plots): time, crank angle, the window flag, the holding-point
+  // accelerations raw and Wh-weighted, the body, top-module and plate
+  // positions, and the soil force. Throws RuntimeError when the run fails
+  // before it records anything.
+  TimeSeries time_series(std::span<const double> design) const;
 
  private:
   struct Data;
   std::shared_ptr<const Data> data_;
 };
+
+// The signals of an evaluation made with DynamicOptions::record, as a TimeSeries.
+TimeSeries recorded_series(const RammerEvaluation& evaluation);
 
 // The registry factory for `[model] type = "rammer"`.
 Model make_rammer_model(const ModelContext& context);
