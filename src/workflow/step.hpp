@@ -75,5 +75,9 @@ StepKind evaluate_step();
 StepKind sample_step();
 StepKind sweep_step();
 StepKind validate_step();
+StepKind cascade_step();
+StepKind component_optimize_step();
+StepKind component_doe_step();
+StepKind assemble_step();
 
 }  // namespace solspace::workflow

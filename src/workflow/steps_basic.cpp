@@ -30,6 +30,12 @@ std::vector<std::string> design_names(const TomlReader& settings, std::string_vi
 std::vector<double> resolve_design(const StepContext& ctx, const std::string& name) {
   if (const NamedDesign* d = ctx.problem.find_design(name)) return d->values;
   if (name == "box-centre") return read_box_file(ctx.problem, (ctx.latest("box").dir / "box.json").string()).center();
+  if (name == "assembled") {
+    const Json j = Json::parse(read_file(ctx.latest("assemble").dir / "design.json"));
+    std::vector<std::pair<std::string, double>> values;
+    for (const auto& [k, v] : j.at("values").items()) values.emplace_back(k, v.get<double>());
+    return apply_assignments(ctx.problem, ctx.problem.reference(), values, "assembled design");
+  }
   throw RuntimeError(fmt::format("no design named '{}'", name));
 }
 
@@ -211,10 +217,11 @@ StepResult run_validate(StepContext& ctx) {
 }
 
 void check_designs(const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
-  const bool has_box = std::find(earlier.begin(), earlier.end(), "box") != earlier.end();
-  auto names = design_names(s, "designs", lp.problem, {"box-centre"});
-  if (!has_box && std::find(names.begin(), names.end(), "box-centre") != names.end())
-    s.fail("designs", "'box-centre' needs an earlier 'box' step");
+  auto names = design_names(s, "designs", lp.problem, {"box-centre", "assembled"});
+  auto has = [&](const char* kind) { return std::find(earlier.begin(), earlier.end(), kind) != earlier.end(); };
+  auto uses = [&](const char* name) { return std::find(names.begin(), names.end(), name) != names.end(); };
+  if (uses("box-centre") && !has("box")) s.fail("designs", "'box-centre' needs an earlier 'box' step");
+  if (uses("assembled") && !has("assemble")) s.fail("designs", "'assembled' needs an earlier 'assemble' step");
 }
 
 }  // namespace
@@ -260,11 +267,6 @@ StepKind sweep_step() {
 
 StepKind validate_step() {
   return {"validate", "validate chosen designs against the requirements", {"designs"}, check_designs, run_validate};
-}
-
-const std::vector<StepKind>& step_registry() {
-  static const std::vector<StepKind> kinds = {evaluate_step(), sample_step(), sweep_step(), validate_step()};
-  return kinds;
 }
 
 }  // namespace solspace::workflow
