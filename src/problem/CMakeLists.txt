@@ -2,4 +2,4 @@
 # built-in model type.
 solspace_module(problem
   SOURCES load.cpp builtin_models.cpp
-  DEPS solspace::core solspace::models)
+  DEPS solspace::core solspace::models solspace::surrogate)

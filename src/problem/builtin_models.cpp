@@ -6,6 +6,7 @@
 #include "solspace/models/expression.hpp"
 #include "solspace/models/registry.hpp"
 #include "solspace/problem/load.hpp"
+#include "solspace/surrogate/surrogate_model.hpp"
 
 namespace solspace {
 
@@ -14,6 +15,7 @@ void register_builtin_models() {
   std::call_once(once, [] {
     register_model_type({"expression", "one muparser formula per QoI", make_expression_model, {"expression"}});
     register_model_type({"command", "an external program behind a CSV file protocol", make_command_model, {}});
+    register_model_type(surrogate_model_type());
   });
 }
 

@@ -60,6 +60,7 @@ class Loader {
     build_model();
     read_qoi_annotations();
     read_requirements();
+    if (type_->bind_problem) model_ = type_->bind_problem(std::move(model_), p_);
     read_designs();
     read_boxes();
     LoadedProblem lp;

@@ -40,12 +40,28 @@ SurrogateModel::SurrogateModel(std::shared_ptr<const Surrogate> surrogate, const
       throw InputError(fmt::format("{}: the problem's variable '{}' is not an input of the surrogate, so it would be ignored; "
                                    "train the surrogate with it or remove it from the problem",
                                    label_, name));
+  bind(requirements);
+}
+
+void SurrogateModel::bind(const std::vector<Requirement>& requirements) {
   const auto outputs = surrogate_->output_names();
-  requirements_.resize(outputs.size());
+  requirements_.assign(outputs.size(), {});
   for (const auto& r : requirements) {
     auto it = std::find(outputs.begin(), outputs.end(), r.qoi);
     if (it != outputs.end()) requirements_[static_cast<std::size_t>(it - outputs.begin())].push_back(r);
   }
+}
+
+SurrogateModel SurrogateModel::with_requirements(const std::vector<Requirement>& requirements) const {
+  SurrogateModel m = *this;
+  m.bind(requirements);
+  return m;
+}
+
+std::size_t SurrogateModel::bound_requirements() const {
+  std::size_t n = 0;
+  for (const auto& r : requirements_) n += r.size();
+  return n;
 }
 
 std::string SurrogateModel::name() const {
@@ -118,13 +134,21 @@ Model make_surrogate_model(const ModelContext& ctx) {
                                     in.name, var.lower, var.upper, in.data_min, in.data_max));
     }
   }
-  if (options.conservative && ctx.problem.requirements.empty())
-    rd.fail("conservative", "conservative mode needs requirements in the problem; there are none");
   return model;
 }
 
+Model bind_surrogate_model(Model model, const Problem& problem) {
+  const auto* sm = model.extract<SurrogateModel>();
+  if (!sm) return model;
+  SurrogateModel bound = sm->with_requirements(problem.requirements);
+  if (bound.options().conservative && bound.bound_requirements() == 0)
+    throw InputError(fmt::format("{}: conservative mode needs requirements on the surrogate's QoIs; the problem has none",
+                                 bound.label()));
+  return bound;
+}
+
 ModelType surrogate_model_type() {
-  return {"surrogate", "a saved MLP or GP surrogate (solspace surrogate train)", make_surrogate_model};
+  return {"surrogate", "a saved MLP or GP surrogate (solspace surrogate train)", make_surrogate_model, {}, bind_surrogate_model};
 }
 
 }  // namespace solspace

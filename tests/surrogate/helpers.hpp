@@ -1,15 +1,14 @@
 #pragma once
 // Analytic test functions, small problems and sample tables for the surrogate tests.
 #include <cmath>
-#include <filesystem>
 #include <random>
 #include <string>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include "solspace/core/problem.hpp"
 #include "solspace/surrogate/training_data.hpp"
+#include "temp_dir.hpp"
 
 namespace solspace::test {
 
@@ -78,25 +77,5 @@ inline TrainingData two_variable_data(Eigen::Index n, unsigned seed) {
   }
   return d;
 }
-
-// A fresh directory under the system's temporary directory, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            (std::string("solspace-surrogate-") + info->test_suite_name() + "-" + info->name() + "-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 }  // namespace solspace::test

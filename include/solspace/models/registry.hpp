@@ -31,6 +31,11 @@ struct ModelType {
   std::string summary;
   ModelFactory factory;
   std::vector<std::string> qoi_keys;  // keys a [[qoi]] entry may add for this model (e.g. "expression")
+  // Optional: called once the whole problem is read (requirements included,
+  // which the factory cannot see, because they name the model's QoIs). For
+  // models whose values depend on the requirements, such as the conservative
+  // GP surrogate. Returns the model to use; may throw InputError.
+  std::function<Model(Model, const Problem&)> bind_problem = {};
 };
 
 // Registering a name twice replaces the factory (tests use this).

@@ -50,14 +50,22 @@ class SurrogateModel {
   std::string name() const;
   std::size_t preferred_batch_size() const { return 256; }
 
+  // The same model with the problem's final requirements (conservative mode
+  // shifts each QoI towards the side its requirements limit).
+  SurrogateModel with_requirements(const std::vector<Requirement>& requirements) const;
+
   const Surrogate& surrogate() const { return *surrogate_; }
   const SurrogateModelOptions& options() const { return options_; }
+  const std::string& label() const { return label_; }
+  std::size_t bound_requirements() const;  // requirements on the outputs
 
   // The conservative value of one QoI: mean +- kappa * sd, whichever end has
   // the smaller worst margin over `requirements` (the mean when there are none).
   static double conservative_value(double mean, double sd, double kappa, const std::vector<const Requirement*>& requirements);
 
  private:
+  void bind(const std::vector<Requirement>& requirements);
+
   std::shared_ptr<const Surrogate> surrogate_;
   std::vector<Eigen::Index> columns_;  // surrogate input i is design column columns_[i]
   std::vector<std::vector<Requirement>> requirements_;  // per output
@@ -65,8 +73,14 @@ class SurrogateModel {
   std::string label_;
 };
 
-// The factory for `[model] type = "surrogate"`.
+// The factory for `[model] type = "surrogate"`. The problem loader builds
+// the model before it reads the requirements, so the factory takes the
+// requirements in `context.problem` (empty there) and bind_surrogate_model
+// supplies the final ones.
 Model make_surrogate_model(const ModelContext& context);
+// ModelType::bind_problem for surrogates: binds the problem's requirements.
+// InputError when conservative mode finds no requirement on any output.
+Model bind_surrogate_model(Model model, const Problem& problem);
 // The registry entry (registered in src/problem/builtin_models.cpp).
 ModelType surrogate_model_type();
 
