@@ -103,6 +103,32 @@ void SurrogateModel::evaluate(const Matrix& designs, EvaluationBatch& out) const
       out.values(i, j) = conservative_value(mean(i, j), sd(i, j), options_.kappa, reqs[static_cast<std::size_t>(j)]);
 }
 
+namespace {
+
+// The design space of `problem` against the surrogate's training data; "" when it fits.
+std::string extrapolation(const Surrogate& surrogate, const Problem& problem) {
+  // The slack allows for the gap random samples leave at the bounds (~width / n).
+  for (const auto& in : surrogate.inputs()) {
+    const auto idx = problem.variable_index(in.name);
+    if (!idx) continue;  // reported by the SurrogateModel constructor
+    const auto& var = problem.variables[*idx];
+    const double slack = 0.05 * (in.upper - in.lower);
+    if (var.lower < in.data_min - slack || var.upper > in.data_max + slack)
+      return fmt::format("the design space of '{}' [{}, {}] reaches beyond the surrogate's training data [{}, {}]; "
+                         "sample the wider range and retrain, or set extrapolate = true",
+                         in.name, var.lower, var.upper, in.data_min, in.data_max);
+  }
+  return "";
+}
+
+std::vector<std::string> variable_names(const Problem& problem) {
+  std::vector<std::string> names;
+  for (const auto& v : problem.variables) names.push_back(v.name);
+  return names;
+}
+
+}  // namespace
+
 Model make_surrogate_model(const ModelContext& ctx) {
   TomlReader rd(ctx.model_table, ctx.file, "[model]");
   rd.reject_unknown_keys({"type", "file", "conservative", "kappa", "extrapolate"});
@@ -116,25 +142,21 @@ Model make_surrogate_model(const ModelContext& ctx) {
   const bool extrapolate = rd.boolean_or("extrapolate", false);
 
   auto surrogate = std::make_shared<const Surrogate>(load_surrogate(path));
-  std::vector<std::string> variables;
-  for (const auto& v : ctx.problem.variables) variables.push_back(v.name);
   const std::string label = rd.where("file") + " '" + path.string() + "'";
-  SurrogateModel model(surrogate, variables, ctx.problem.requirements, options, label);
-
-  if (!extrapolate) {
-    // A surrogate is only trustworthy where it has seen data. The slack
-    // allows for the gap random samples leave at the bounds (~width / n).
-    for (const auto& in : surrogate->inputs()) {
-      const auto& var = *std::find_if(ctx.problem.variables.begin(), ctx.problem.variables.end(),
-                                      [&](const Variable& v) { return v.name == in.name; });
-      const double slack = 0.05 * (in.upper - in.lower);
-      if (var.lower < in.data_min - slack || var.upper > in.data_max + slack)
-        rd.fail("file", fmt::format("the design space of '{}' [{}, {}] reaches beyond the surrogate's training data [{}, {}]; "
-                                    "sample the wider range and retrain, or set extrapolate = true",
-                                    in.name, var.lower, var.upper, in.data_min, in.data_max));
-    }
-  }
+  // The requirements are not read yet; bind_surrogate_model supplies them.
+  SurrogateModel model(surrogate, variable_names(ctx.problem), ctx.problem.requirements, options, label);
+  if (!extrapolate)
+    if (const auto why = extrapolation(*surrogate, ctx.problem); !why.empty()) rd.fail("file", why);
   return model;
+}
+
+Model surrogate_model_for(const Problem& problem, const std::filesystem::path& file, SurrogateModelOptions options,
+                          bool extrapolate) {
+  auto surrogate = std::make_shared<const Surrogate>(load_surrogate(file));
+  SurrogateModel model(surrogate, variable_names(problem), problem.requirements, options, file.string());
+  if (!extrapolate)
+    if (const auto why = extrapolation(*surrogate, problem); !why.empty()) throw InputError(file.string() + ": " + why);
+  return bind_surrogate_model(model, problem);
 }
 
 Model bind_surrogate_model(Model model, const Problem& problem) {

@@ -75,5 +75,6 @@ StepKind evaluate_step();
 StepKind sample_step();
 StepKind sweep_step();
 StepKind validate_step();
+StepKind surrogate_step();
 
 }  // namespace solspace::workflow

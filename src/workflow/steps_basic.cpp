@@ -262,7 +262,7 @@ StepKind validate_step() {
 }
 
 const std::vector<StepKind>& step_registry() {
-  static const std::vector<StepKind> kinds = {evaluate_step(), sample_step(), sweep_step(), validate_step()};
+  static const std::vector<StepKind> kinds = {evaluate_step(), sample_step(), sweep_step(), validate_step(), surrogate_step()};
   return kinds;
 }
 

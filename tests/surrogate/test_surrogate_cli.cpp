@@ -176,5 +176,57 @@ TEST_F(SurrogateCli, BadInputGetsExitCodeTwoAndAClearMessage) {
   EXPECT_FALSE(std::filesystem::exists(model));  // nothing was written
 }
 
+TEST_F(SurrogateCli, AWorkflowStepTrainsACrossValidatedSurrogateForTheReport) {
+  std::string p = kProblem;
+  p += R"toml(
+[workflow]
+seed = 4
+
+[[workflow.step]]
+kind = "sample"
+name = "sample"
+n = 128
+
+[[workflow.step]]
+kind = "surrogate"
+name = "gp"
+model = "gp"
+folds = 4
+starts = 2
+)toml";
+  const auto problem = dir_.write("wf.toml", p).string();
+  const auto out = dir_ / "out";
+  const auto r = run_cli({"run", problem, "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "02-gp" / "model.json"));
+  const CsvTable cv = read_csv_file((out / "02-gp" / "cv.csv").string());
+  EXPECT_EQ(cv.rows.size(), 128u);
+  const auto summary = nlohmann::json::parse(read_file(out / "02-gp" / "summary.json"));
+  EXPECT_EQ(summary["rows"], 128);
+  EXPECT_LT(summary["cross_validation"]["qoi"]["f"]["rmse"].get<double>(), 5e-3);
+  EXPECT_TRUE(summary["cross_validation"]["misclassification"].is_object());
+  // The report carries the step's data for the accuracy table and parity plots.
+  const std::string html = read_file(out / "report.html");
+  const std::string open_tag = "<script id=\"solspace-data\" type=\"application/json\">";
+  const auto begin = html.find(open_tag);
+  ASSERT_NE(begin, std::string::npos);
+  const auto start = begin + open_tag.size();
+  const auto data = nlohmann::json::parse(html.substr(start, html.find("</script>", start) - start));
+  bool found = false;
+  for (const auto& s : data["steps"])
+    if (s["kind"] == "surrogate") found = s["files"].contains("cv.csv");
+  EXPECT_TRUE(found);
+  // The trained model checks against the held-out samples like any other.
+  const auto c = run_cli({"surrogate", "check", (out / "02-gp" / "model.json").string(), held_, "--json"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+
+  // A surrogate step needs training data: an earlier sample step or `samples`.
+  std::string bad = kProblem;
+  bad += "\n[workflow]\n[[workflow.step]]\nkind = \"surrogate\"\nname = \"gp\"\n";
+  const auto e2 = run_cli({"run", dir_.write("bad.toml", bad).string(), "-o", (dir_ / "out2").string()});
+  EXPECT_EQ(e2.exit_code, 2);
+  EXPECT_NE(e2.err.find("needs an earlier 'sample' step"), std::string::npos) << e2.err;
+}
+
 }  // namespace
 }  // namespace solspace

@@ -144,6 +144,26 @@ TEST_F(SurrogateModelTest, RejectsWhatItCannotDo) {
   EXPECT_NO_THROW(make("[model]\ntype = \"surrogate\"\nfile = \"gp.json\"\nextrapolate = true\n", wider));
 }
 
+TEST_F(SurrogateModelTest, SurrogateModelForAProblemNeedsNoProblemFile) {
+  const Problem p = test::two_variable_problem();
+  SurrogateModelOptions o;
+  o.conservative = true;
+  o.kappa = 1.5;
+  const Model m = surrogate_model_for(p, dir_.path() / "gp.json", o);
+  const auto T = test::two_variable_data(20, 55).inputs;
+  Matrix mean, sd;
+  gp_.predict(T, mean, &sd);
+  const auto v = m.evaluate(T).values;
+  for (Eigen::Index i = 0; i < T.rows(); ++i) EXPECT_EQ(v(i, 0), mean(i, 0) + 1.5 * sd(i, 0));
+  Problem none = p;
+  none.requirements.clear();
+  EXPECT_THROW(surrogate_model_for(none, dir_.path() / "gp.json", o), InputError);
+  Problem wider = p;
+  wider.variables[1].lower = -3.0;
+  EXPECT_THROW(surrogate_model_for(wider, dir_.path() / "gp.json"), InputError);
+  EXPECT_NO_THROW(surrogate_model_for(wider, dir_.path() / "gp.json", {}, true));
+}
+
 TEST_F(SurrogateModelTest, TheRegistryEntryBuildsTheModel) {
   const auto type = surrogate_model_type();
   EXPECT_EQ(type.name, "surrogate");

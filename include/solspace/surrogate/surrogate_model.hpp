@@ -16,6 +16,7 @@
 // good only when the whole interval mean +- kappa * sd meets every
 // requirement. QoIs without requirements report the mean.
 #include <cstddef>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +79,12 @@ class SurrogateModel {
 // requirements in `context.problem` (empty there) and bind_surrogate_model
 // supplies the final ones.
 Model make_surrogate_model(const ModelContext& context);
+// A surrogate model for a complete `problem` from a saved file, without a
+// problem file's [model] table (for workflow steps that compute a box on a
+// surrogate and verify it on the true model). Unless `extrapolate`, refuses a
+// design space that reaches beyond the training data. Throws InputError.
+Model surrogate_model_for(const Problem& problem, const std::filesystem::path& file, SurrogateModelOptions options = {},
+                          bool extrapolate = false);
 // ModelType::bind_problem for surrogates: binds the problem's requirements.
 // InputError when conservative mode finds no requirement on any output.
 Model bind_surrogate_model(Model model, const Problem& problem);

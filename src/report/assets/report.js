@@ -204,6 +204,51 @@
     main.appendChild(section("solution-space", "Solution-space projections", legend, grid));
   }
 
+  // ---------- surrogate accuracy (Table 5 and Figure 10 style) ----------
+  const surrogates = stepsOf("surrogate");
+  if (surrogates.length) {
+    const content = [];
+    for (const s of surrogates) {
+      const cv = s.summary.cross_validation;
+      content.push(el("h3", {}, `Surrogate '${s.name}': ${s.summary.model}, ${s.summary.rows} rows` +
+        (s.summary.skipped ? ` (${s.summary.skipped} skipped)` : "")));
+      content.push(el("p", { class: "note" }, s.summary.options));
+      if (!cv) { content.push(el("p", {}, "No cross-validation was run.")); continue; }
+      content.push(table(["QoI", "unit", "RMSE", "R²", "max error"],
+        s.summary.qois.map(q => [q, unitOf(q), num(cv.qoi[q].rmse, 4), num(cv.qoi[q].r2, 5), num(cv.qoi[q].max_error, 4)]), [2, 3, 4]));
+      const m = cv.misclassification;
+      if (m) {
+        const per = Object.entries(m.by_requirement).map(([k, x]) => `${k}: ${pct(x, 2)}`).join(", ");
+        content.push(el("div", { class: "statement " + (m.false_good ? "bad" : "good") },
+          el("b", {}, `${s.summary.folds}-fold cross-validation: `),
+          `${pct(m.rate, 2)} of the designs get the wrong class (${m.false_good} predicted good but bad, ${m.false_bad} predicted bad but good); per requirement ${per}.`));
+      }
+      const f = s.files["cv.csv"];
+      if (!f) continue;
+      const cols = f.columns;
+      const grid = el("div", { class: "grid" });
+      for (const q of s.summary.qois) {
+        const t = cols[q], pr = cols[q + "_predicted"];
+        const lo = Math.min(...t, ...pr), hi = Math.max(...t, ...pr);
+        const shapes = [{ type: "line", x0: lo, x1: hi, y0: lo, y1: hi, line: { color: "#555", width: 1 } }];
+        for (const r of problem.requirements.filter(r => r.qoi === q))
+          for (const lim of [r.min, r.max]) if (lim !== null && lim !== undefined) {
+            shapes.push({ type: "line", x0: lim, x1: lim, y0: lo, y1: hi, line: { color: "#c0392b", dash: "dash", width: 1 } });
+            shapes.push({ type: "line", x0: lo, x1: hi, y0: lim, y1: lim, line: { color: "#c0392b", dash: "dash", width: 1 } });
+          }
+        grid.appendChild(plot(`parity-${s.name}-${q}`, [{ type: scatterType, mode: "markers", name: q, x: t, y: pr,
+            text: cols.line.map(l => `line ${l}`), hovertemplate: `%{text}<br>true %{x:.4g}<br>predicted %{y:.4g}<extra></extra>`,
+            marker: { size: 4, color: "#1f77b4", opacity: 0.6 }, showlegend: false }], {
+          title: { text: `${q}: out-of-fold predicted against true`, font: { size: 14 } },
+          xaxis: { title: { text: "true " + label(q) } }, yaxis: { title: { text: "predicted " + label(q) } }, shapes }));
+      }
+      content.push(grid, el("p", { class: "note" },
+        "Each point is one sampled design, predicted by a surrogate trained without it. Dashed lines: requirement limits; " +
+        "points in the off-diagonal quadrants they form are misclassified."));
+    }
+    main.appendChild(section("surrogate", "Surrogate accuracy", ...content));
+  }
+
   // ---------- component requirements (Table 6) ----------
   if (boxFile) {
     const rows = vars.map((v, i) => {

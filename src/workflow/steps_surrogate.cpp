@@ -1,0 +1,159 @@
+// The `surrogate` step: trains an MLP or GP surrogate on the samples of an
+// earlier `sample` step (or on a CSV of external runs), with k-fold
+// cross-validation, and saves it. Later steps can compute a box on it
+// (surrogate_model_for) and verify the box on the true model.
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "solspace/core/csv.hpp"
+#include "solspace/core/error.hpp"
+#include "solspace/core/files.hpp"
+#include "solspace/surrogate/surrogate_file.hpp"
+#include "step.hpp"
+
+namespace solspace::workflow {
+namespace {
+
+const std::vector<std::string> kKeys = {"model", "qois", "folds", "samples", "layers", "activation", "solver", "weight_decay",
+                                        "max_iterations", "restarts", "kernel", "mean", "starts", "fit_points"};
+
+// Reads the step's settings into SurrogateOptions; InputError at the offending key.
+SurrogateOptions read_options(const TomlReader& s) {
+  SurrogateOptions o;
+  auto choice = [&](const char* key, const std::string& fallback, auto parse, const char* choices) {
+    const std::string v = s.string_or(key, fallback);
+    const auto parsed = parse(v);
+    if (!parsed) s.fail(key, fmt::format("unknown value '{}'; choose {}", v, choices));
+    return *parsed;
+  };
+  o.kind = choice("model", "gp", parse_surrogate_kind, "mlp or gp");
+  o.mlp.activation = choice("activation", "tanh", parse_activation, "tanh, relu or sigmoid");
+  o.mlp.solver = choice("solver", "lbfgs", parse_mlp_solver, "lbfgs or adam");
+  o.gp.kernel = choice("kernel", "matern52", parse_gp_kernel, "matern52 or se");
+  o.gp.mean = choice("mean", "constant", parse_gp_mean, "constant or linear");
+  if (const toml::array* layers = s.optional_array("layers")) {
+    o.mlp.hidden_layers.clear();
+    for (const auto& w : *layers) {
+      if (!w.is_integer()) s.fail("layers", "expected an array of layer widths, e.g. [32, 32]");
+      o.mlp.hidden_layers.push_back(static_cast<int>(w.value<std::int64_t>().value()));
+    }
+  }
+  o.mlp.weight_decay = s.number_or("weight_decay", o.mlp.weight_decay);
+  o.mlp.max_iterations = static_cast<int>(s.integer_or("max_iterations", o.mlp.max_iterations));
+  o.mlp.restarts = static_cast<int>(s.integer_or("restarts", o.mlp.restarts));
+  o.gp.starts = static_cast<int>(s.integer_or("starts", o.gp.starts));
+  const auto fit_points = s.integer_or("fit_points", static_cast<std::int64_t>(o.gp.fit_points));
+  if (fit_points < 0) s.fail("fit_points", "must be >= 0 (0: all rows)");
+  o.gp.fit_points = static_cast<std::size_t>(fit_points);
+  std::string why;
+  if (!o.IsValid(&why)) s.fail("model", why);
+  const auto folds = s.integer_or("folds", 5);
+  if (folds != 0 && folds < 2) s.fail("folds", "must be 0 (no cross-validation) or at least 2");
+  return o;
+}
+
+std::vector<std::string> qoi_names(const TomlReader& s, const Problem& p) {
+  std::vector<std::string> names;
+  if (!s.has("qois")) return names;  // all
+  for (auto q : qoi_indices(s, "qois", p)) names.push_back(p.qois[q].name);
+  return names;
+}
+
+Json accuracy_json(const AccuracyReport& a) {
+  Json q = Json::object();
+  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  for (const auto& x : a.qois) q[x.name] = {{"rmse", num(x.rmse)}, {"r2", num(x.r2)}, {"max_error", num(x.max_error)}};
+  Json j = {{"qoi", q}, {"rows", a.rows}};
+  if (a.misclassification) {
+    const auto& m = *a.misclassification;
+    Json per = Json::object();
+    for (std::size_t r = 0; r < m.requirement_ids.size(); ++r) per[m.requirement_ids[r]] = num(m.requirement_rates[r]);
+    j["misclassification"] = {{"rate", num(m.rate)}, {"false_good", m.false_good}, {"false_bad", m.false_bad},
+                              {"by_requirement", per}};
+  } else {
+    j["misclassification"] = nullptr;
+  }
+  return j;
+}
+
+StepResult run_surrogate(StepContext& ctx) {
+  const Problem& p = ctx.problem;
+  SurrogateOptions options = read_options(ctx.settings);
+  options.seed = ctx.seed;
+  options.threads = ctx.evaluator.threads();
+  std::string samples;
+  if (const auto file = ctx.settings.optional_string("samples")) {
+    const std::filesystem::path f(*file);
+    samples = (f.is_absolute() || p.source.empty() ? f : p.source.parent_path() / f).string();
+  } else {
+    samples = (ctx.latest("sample").dir / "samples.csv").string();
+  }
+  const TrainingData data = read_training_data(samples, p, qoi_names(ctx.settings, p));
+  data.check_trainable();
+  if (data.skipped.count) ctx.log(fmt::format("  {}: {}", samples, data.skipped.describe()));
+
+  StepResult result;
+  const auto folds = static_cast<std::size_t>(ctx.settings.integer_or("folds", 5));
+  std::optional<CrossValidationReport> cv;
+  if (folds > 0) {
+    CrossValidationOptions cvo;
+    cvo.folds = folds;
+    cvo.seed = ctx.seed;
+    cv = cross_validate(data, options, cvo);
+    std::vector<std::string> header{"line", "fold"};
+    for (const auto& q : data.output_names) {
+      header.push_back(q);
+      header.push_back(q + "_predicted");
+    }
+    CsvWriter w(header);
+    for (std::size_t i = 0; i < data.rows(); ++i) {
+      const auto r = static_cast<Eigen::Index>(i);
+      w.field(static_cast<long long>(data.lines[i])).field(static_cast<long long>(cv->fold[i]));
+      for (Eigen::Index j = 0; j < data.outputs.cols(); ++j) w.field(data.outputs(r, j)).field(cv->predicted(r, j));
+      w.end_row();
+    }
+    write_file_atomically(ctx.path("cv.csv"), w.str());
+    result.files.push_back("cv.csv");
+  }
+  Surrogate s = train_surrogate(data, options);
+  if (cv) {
+    s.provenance().folds = folds;
+    s.provenance().cross_validation = cv->accuracy;
+  }
+  save_surrogate(s, ctx.path("model.json"));
+  result.files.push_back("model.json");
+
+  result.summary = {{"model", std::string(to_string(options.kind))},
+                    {"options", options.describe()},
+                    {"samples", samples},
+                    {"rows", data.rows()},
+                    {"skipped", data.skipped.count},
+                    {"skipped_detail", data.skipped.describe()},
+                    {"folds", folds},
+                    {"qois", data.output_names},
+                    {"cross_validation", cv ? accuracy_json(cv->accuracy) : Json(nullptr)},
+                    {"cv_s", cv ? cv->seconds : 0.0},
+                    {"training_s", s.provenance().training_seconds}};
+  write_json_file(ctx.path("summary.json"), result.summary);
+  result.files.push_back("summary.json");
+  if (cv)
+    for (const auto& q : cv->accuracy.qois) ctx.log(fmt::format("  {}: cross-validated RMSE {:.4g}, R^2 {:.4f}", q.name, q.rmse, q.r2));
+  return result;
+}
+
+}  // namespace
+
+StepKind surrogate_step() {
+  return {"surrogate",
+          "train an MLP or GP surrogate on the samples, with k-fold cross-validation",
+          kKeys,
+          [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
+            read_options(s);
+            qoi_names(s, lp.problem);
+            if (!s.has("samples")) require_earlier(s, earlier, "sample", "its samples.csv is the training data; or set `samples`");
+          },
+          run_surrogate};
+}
+
+}  // namespace solspace::workflow
