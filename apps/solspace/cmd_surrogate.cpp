@@ -214,6 +214,10 @@ int run_check(const CheckOptions& o) {
       for (std::size_t r = 0; r < report.misclassification->requirement_ids.size(); ++r)
         per[report.misclassification->requirement_ids[r]] = num(report.misclassification->requirement_rates[r]);
     j["misclassification_by_requirement"] = std::move(per);
+    if (report.misclassification) {
+      j["false_good"] = report.misclassification->false_good;  // predicted good, truly bad
+      j["false_bad"] = report.misclassification->false_bad;
+    }
     if (conservative) j["kappa"] = o.kappa;
     fmt::print("{}\n", j.dump(2));
     return 0;

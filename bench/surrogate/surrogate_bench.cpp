@@ -77,6 +77,23 @@ void BM_GpPredict(benchmark::State& state) {
 // n training points, 0: mean only, 1: mean and sd; items are predicted designs.
 BENCHMARK(BM_GpPredict)->Args({1000, 0})->Args({1000, 1})->Args({5000, 0})->Args({5000, 1})->Unit(benchmark::kMillisecond);
 
+// One design per call, as a worst-case search asks: n training points, 0: mean only, 1: with sd.
+void BM_GpPredictOne(benchmark::State& state) {
+  const Data d = make_data(state.range(0), 1);
+  GpHyperparameters h{std::vector<double>(9, 0.5), 1e-6};
+  const auto gp = GaussianProcess::condition(GpKernel::matern52, GpMean::constant, d.X, d.y, h);
+  const Data t = make_data(64, 2);
+  const bool with_sd = state.range(1) != 0;
+  Eigen::VectorXd m, s;
+  Eigen::Index i = 0;
+  for (auto _ : state) {
+    gp.predict(t.X.row(i), m, with_sd ? &s : nullptr);
+    i = (i + 1) % t.X.rows();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GpPredictOne)->Args({1000, 0})->Args({1000, 1})->Unit(benchmark::kMicrosecond);
+
 void BM_GpCondition(benchmark::State& state) {
   const Data d = make_data(state.range(0), 1);
   GpHyperparameters h{std::vector<double>(9, 0.5), 1e-6};

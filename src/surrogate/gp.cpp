@@ -108,12 +108,12 @@ double variance_floor(const Eigen::VectorXd& y) { return 1e-12 * std::max(1e-300
 
 }  // namespace
 
-// The Cholesky factor L of R + nugget I (row-major, so that each row is
-// contiguous for forward substitution), F = L^-1 H and the factorised F^T F.
+// The Cholesky factor L of R + nugget I (column-major: forward substitution
+// runs down its columns), F = L^-1 H and the factorised F^T F.
 struct GpFactorCache {
   std::once_flag once;
-  RowMatrix L;
-  RowMatrix F;
+  Eigen::MatrixXd L;
+  Eigen::MatrixXd F;
   Eigen::LLT<Eigen::MatrixXd> FtF;
 };
 
@@ -210,11 +210,16 @@ void GaussianProcess::predict(const Eigen::MatrixXd& X, Eigen::VectorXd& mean, E
   // Designs go in blocks; every loop below runs over the training points in a
   // fixed order for each design, so a design's result does not depend on the
   // block it is in (the inner loops over designs only vectorise).
+  // The block size changes the speed only (each block streams the factor
+  // once), never a design's arithmetic.
   constexpr Eigen::Index block = 32;
-  RowMatrix r(n, block), V;
-  std::vector<double> xs(static_cast<std::size_t>(block * d)), acc(block), h(static_cast<std::size_t>(p));
+  RowMatrix r, V;  // row i: training point i; column k: design k
+  std::vector<double> xs(static_cast<std::size_t>(block * d)), acc(block);
   for (Eigen::Index first = 0; first < m; first += block) {
+    // Rows of r and V hold exactly b designs, so that a single design reads
+    // contiguous memory; the arithmetic per design is the same for any b.
     const Eigen::Index b = std::min(block, m - first);
+    r.resize(n, b);
     for (Eigen::Index k = 0; k < b; ++k)
       for (Eigen::Index j = 0; j < d; ++j)
         xs[static_cast<std::size_t>(k * d + j)] = X(first + k, j) / hyper_.length_scales[static_cast<std::size_t>(j)];
@@ -234,17 +239,31 @@ void GaussianProcess::predict(const Eigen::MatrixXd& X, Eigen::VectorXd& mean, E
     for (Eigen::Index k = 0; k < b; ++k) mean[first + k] = acc[static_cast<std::size_t>(k)];
     if (!sd) continue;
 
-    // Forward substitution L V = r, one row of L at a time.
-    V.resize(n, block);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index k = 0; k < b; ++k) acc[static_cast<std::size_t>(k)] = r(i, k);
-      const double* Li = c->L.row(i).data();
-      for (Eigen::Index j = 0; j < i; ++j) {
-        const double l = Li[j];
-        const double* Vj = V.row(j).data();
-        for (Eigen::Index k = 0; k < b; ++k) acc[static_cast<std::size_t>(k)] -= l * Vj[k];
+    // Forward substitution L V = r down the columns of L: V(i, k) starts at
+    // r(i, k) and has L(i, j) V(j, k) subtracted for j = 0, 1, ... in turn,
+    // then is divided by L(i, i), the same operations in the same order as a
+    // row-by-row solve, but the inner loop runs over independent rows and
+    // vectorises even for a single design.
+    V = r;
+    if (b == 1) {  // one design: the loop over rows vectorises
+      double* v = V.data();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double* Lj = c->L.col(j).data();
+        const double vj = v[j] / Lj[j];
+        v[j] = vj;
+        for (Eigen::Index i = j + 1; i < n; ++i) v[i] -= Lj[i] * vj;
       }
-      for (Eigen::Index k = 0; k < b; ++k) V(i, k) = acc[static_cast<std::size_t>(k)] / Li[i];
+    } else {  // a block: the loop over designs vectorises
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double* Lj = c->L.col(j).data();
+        double* Vj = V.row(j).data();
+        for (Eigen::Index k = 0; k < b; ++k) Vj[k] /= Lj[j];
+        for (Eigen::Index i = j + 1; i < n; ++i) {
+          const double l = Lj[i];
+          double* Vi = V.row(i).data();
+          for (Eigen::Index k = 0; k < b; ++k) Vi[k] -= l * Vj[k];
+        }
+      }
     }
     for (Eigen::Index k = 0; k < b; ++k) {
       double vv = 0.0;

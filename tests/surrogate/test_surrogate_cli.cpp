@@ -102,6 +102,17 @@ TEST_F(SurrogateCli, TrainPrintsTheCrossValidationTableAndCheckReportsHeldOutAcc
   EXPECT_LT(j["qoi"]["g"]["max_error"].get<double>(), 1e-3);
   EXPECT_LT(j["misclassification"].get<double>(), 0.02);
 
+  // Conservative classes can only remove designs from the predicted-good set,
+  // so they never add a design that is predicted good but truly bad.
+  const auto k = run_cli({"surrogate", "check", model, held_, "--json", "--kappa", "3"});
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  const auto jk = nlohmann::json::parse(k.out);
+  const auto plain = nlohmann::json::parse(run_cli({"surrogate", "check", model, held_, "--json"}).out);
+  EXPECT_EQ(jk["kappa"], 3.0);
+  EXPECT_LE(jk["false_good"].get<int>(), plain["false_good"].get<int>());
+  EXPECT_GE(jk["false_bad"].get<int>(), plain["false_bad"].get<int>());
+  EXPECT_EQ(jk["qoi"]["f"]["rmse"], plain["qoi"]["f"]["rmse"]);  // the metrics are on the mean
+
   // The text form names the source and the skipped rows.
   const auto t = run_cli({"surrogate", "check", model, held2});
   ASSERT_EQ(t.exit_code, 0) << t.err;
