@@ -1,7 +1,8 @@
 // solspace surrogate train SAMPLES.csv --problem PROBLEM.toml --kind mlp|gp [...] -o MODEL.json
 // solspace surrogate check MODEL.json SAMPLES.csv [--json] [--kappa K]
-#include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>

@@ -1,7 +1,9 @@
 #include "solspace/surrogate/accuracy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace solspace {

@@ -1,6 +1,7 @@
 #include "solspace/surrogate/training_data.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include <fmt/format.h>

@@ -2,7 +2,9 @@
 // earlier `sample` step (or on a CSV of external runs), with k-fold
 // cross-validation, and saves it. Later steps can compute a box on it
 // (surrogate_model_for) and verify the box on the true model.
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
