@@ -10,6 +10,7 @@ target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nloh
   solspace::vibration
   solspace::surrogate
   solspace::problem
+  solspace::component
   solspace::report
   solspace::workflow
 )
