@@ -79,5 +79,6 @@ StepKind cascade_step();
 StepKind component_optimize_step();
 StepKind component_doe_step();
 StepKind assemble_step();
+StepKind surrogate_step();
 
 }  // namespace solspace::workflow
