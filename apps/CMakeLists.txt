@@ -3,5 +3,5 @@ file(GLOB solspace_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/solspace/*.cpp)
 add_executable(solspace ${solspace_cli_sources})
 target_include_directories(solspace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/solspace)
 target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-  solspace::core solspace::sampling solspace::models solspace::problem)
+  solspace::core solspace::sampling solspace::models solspace::problem solspace::box)
 target_compile_definitions(solspace PRIVATE SOLSPACE_VERSION="${PROJECT_VERSION}")

@@ -30,15 +30,18 @@ std::vector<double> select_design(const Problem& problem, const std::string& des
   }
   x = d->values;
   for (const auto& a : assignments) {
-    const auto eq = a.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(fmt::format("--set '{}': expected VAR=VALUE", a));
-    const std::string var = a.substr(0, eq);
-    const auto value = parse_double(a.substr(eq + 1));
-    if (!value) throw InputError(fmt::format("--set '{}': '{}' is not a number", a, a.substr(eq + 1)));
-    x = apply_assignments(problem, std::move(x), {{var, *value}}, fmt::format("--set {}", a));
+    const auto [var, value] = parse_assignment("--set", a);
+    x = apply_assignments(problem, std::move(x), {{var, value}}, fmt::format("--set {}", a));
   }
   return x;
+}
+
+std::pair<std::string, double> parse_assignment(const std::string& option, const std::string& a) {
+  const auto eq = a.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(fmt::format("{} '{}': expected VAR=VALUE", option, a));
+  const auto value = parse_double(a.substr(eq + 1));
+  if (!value) throw InputError(fmt::format("{} '{}': '{}' is not a number", option, a, a.substr(eq + 1)));
+  return {a.substr(0, eq), *value};
 }
 
 std::string fmt_num(double v, int significant) {

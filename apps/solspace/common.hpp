@@ -20,6 +20,9 @@ LoadedProblem load(const std::string& path, bool quiet = false);
 std::vector<double> select_design(const Problem& problem, const std::string& design_name,
                                   const std::vector<std::string>& assignments);
 
+// "VAR=VALUE" -> (VAR, VALUE); InputError naming `option` when malformed.
+std::pair<std::string, double> parse_assignment(const std::string& option, const std::string& text);
+
 // A plain-text table with aligned columns; numbers are right-aligned.
 std::string text_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
 std::string fmt_num(double v, int significant = 6);

@@ -1,0 +1,155 @@
+// solspace box PROBLEM.toml [--mode certified|probabilistic] [--seed S] [--budget EVALS]
+//              [--samples-per-iteration N] [--target-purity P] [--confidence C] -o BOX.json
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "solspace/box/optimizer.hpp"
+#include "solspace/box/report.hpp"
+#include "solspace/box/retained.hpp"
+#include "solspace/core/box_file.hpp"
+#include "solspace/core/error.hpp"
+#include "solspace/core/files.hpp"
+
+namespace solspace::cli {
+namespace {
+
+struct BoxCliOptions {
+  std::string problem;
+  std::string mode = "certified";
+  std::uint64_t seed = 1;
+  std::size_t budget = 0;
+  std::size_t samples = 0;
+  double target_purity = 0.99;
+  double confidence = 0.95;
+  std::vector<std::string> fix;
+  std::vector<std::string> min_width;
+  std::vector<std::string> weight;
+  std::string start_box;
+  std::size_t space_samples = 2000;
+  unsigned threads = 0;
+  std::string table;
+  std::string output;
+  bool quiet = false;
+};
+
+std::string pct(double v) { return fmt::format("{:.1f}", v); }
+
+// The component-requirements table (in the manner of the paper's Table 6).
+std::string requirements_text(const Problem& p, const Box& box) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& r : component_requirements(p, box))
+    rows.push_back({std::to_string(r.number), r.variable, r.description, r.unit, fmt_num(r.lower, 6), fmt_num(r.upper, 6),
+                    pct(r.width_percent)});
+  return text_table({"#", "variable", "name", "unit", "lower limit", "upper limit", "width % of range"}, rows);
+}
+
+std::string default_table_path(const std::string& output) {
+  std::filesystem::path p(output);
+  const std::string stem = p.extension() == ".json" ? p.stem().string() : p.filename().string();
+  return (p.parent_path() / (stem + "-requirements.csv")).string();
+}
+
+int run_box(const BoxCliOptions& o) {
+  const LoadedProblem lp = load(o.problem);
+  const Problem& p = lp.problem;
+  BoxOptions bo;
+  const auto mode = box_mode_from_string(o.mode);
+  if (!mode) throw InputError(fmt::format("--mode: unknown mode '{}'; choose certified or probabilistic", o.mode));
+  bo.mode = *mode;
+  bo.seed = o.seed;
+  bo.max_evaluations = o.budget;
+  bo.samples_per_iteration = o.samples;
+  bo.target_purity = o.target_purity;
+  bo.confidence = o.confidence;
+  for (const auto& f : o.fix) {
+    if (f.find('=') == std::string::npos) {
+      const auto i = p.variable_index(f);
+      if (!i) throw InputError(fmt::format("--fix '{}': unknown variable (not in problem '{}')", f, p.name));
+      bo.fixed[f] = p.variables[*i].reference;
+    } else {
+      const auto [var, value] = parse_assignment("--fix", f);
+      bo.fixed[var] = value;
+    }
+  }
+  for (const auto& m : o.min_width) bo.min_widths.insert(parse_assignment("--min-width", m));
+  for (const auto& w : o.weight) bo.weights.insert(parse_assignment("--weight", w));
+  std::optional<Box> start_box;
+  if (!o.start_box.empty()) start_box = read_box_file(p, o.start_box);
+
+  EvaluatorOptions eo;
+  eo.threads = o.threads;
+  Evaluator ev(lp.model, eo);
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!o.quiet && tty) {
+    bo.on_iteration = [t0](const BoxIteration& it) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (s < 1.0) return;
+      fmt::print(stderr, "\rbox: iteration {} ({}), volume fraction {:.4g}, {} evaluations, {:.0f} s   ", it.iteration,
+                 to_string(it.phase), it.volume_fraction, it.evaluations, s);
+    };
+  }
+  const BoxResult r = BoxOptimizer(p, ev, bo).run(start_box);
+  if (!o.quiet && tty && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(1)) fmt::print(stderr, "\n");
+
+  std::optional<RetainedSpace> retained;
+  if (o.space_samples > 0 && r.start.found)
+    retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), o.space_samples, derive_seed(o.seed, 77));
+
+  const std::string table = o.table.empty() ? default_table_path(o.output) : o.table;
+  write_file_atomically(o.output, box_json(p, r, bo, retained ? &*retained : nullptr).dump(2) + "\n");
+  write_file_atomically(table, component_requirements_csv(p, r.box));
+
+  fmt::print("{}\n", r.summary.FullReport());
+  fmt::print("Component requirements:\n{}\n", requirements_text(p, r.box));
+  if (retained) {
+    if (std::isnan(retained->share))
+      fmt::print("retained solution space: not estimated (no good design among {} design-space samples)\n", retained->space_samples);
+    else
+      fmt::print("retained solution space: {:.3g} % of the good designs in the design space lie in the box "
+                 "({} good of {} design-space samples; {} extra evaluations)\n",
+                 100.0 * retained->share, retained->space_good, retained->space_samples, retained->evaluations);
+  }
+  if (r.mode == BoxMode::certified && !r.certified)
+    fmt::print("WARNING: the box is NOT certified: {}\n", r.message);
+  else if (!r.converged)
+    fmt::print("WARNING: {}\n", r.message);
+  fmt::print("wrote {} and {}\n", o.output, table);
+  return 0;
+}
+
+SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabilistic) and its component requirements", 40,
+                  [](CLI::App& sub) {
+  auto o = std::make_shared<BoxCliOptions>();
+  sub.add_option("PROBLEM", o->problem, "problem file (TOML)")->required();
+  sub.add_option("--mode", o->mode, "certified (a worst-case search finds no bad design) or probabilistic (purity statement only)")
+      ->default_str("certified");
+  sub.add_option("--seed", o->seed, "random seed")->default_str("1");
+  sub.add_option("--budget", o->budget, "evaluation budget (default: 3000 + 1000 x variables)");
+  sub.add_option("--samples-per-iteration", o->samples, "designs sampled per iteration (default: max(100, 10 x variables))");
+  sub.add_option("--target-purity", o->target_purity, "target good fraction a_target of the purity statement")->default_str("0.99");
+  sub.add_option("--confidence", o->confidence, "confidence of the purity statement: P(a >= a_target) >= C")->default_str("0.95");
+  sub.add_option("--fix", o->fix, "fix a variable: VAR (at its reference) or VAR=VALUE (repeatable)");
+  sub.add_option("--min-width", o->min_width, "minimum width of a variable's range: VAR=WIDTH (repeatable)");
+  sub.add_option("--weight", o->weight, "weight of a variable in the box-size measure: VAR=W (default 1; repeatable)");
+  sub.add_option("--start-box", o->start_box, "start the exploration from this box (a box JSON file) instead of a design");
+  sub.add_option("--space-samples", o->space_samples, "design-space samples for the retained solution space (0: skip)")
+      ->default_str("2000");
+  sub.add_option("--threads", o->threads, "worker threads (default: all hardware threads)");
+  sub.add_option("--table", o->table, "component-requirements CSV (default: BOX-requirements.csv beside the box file)");
+  sub.add_flag("-q,--quiet", o->quiet, "no progress line");
+  sub.add_option("-o,--output", o->output, "box JSON file to write")->required();
+  sub.footer("Example: solspace box examples/crash2d/problem.toml --seed 3 -o out/crash-box.json\n"
+             "The box file holds the ranges, the purity statement, the worst case and the history;\n"
+             "`solspace verify PROBLEM --box BOX.json` checks it independently. See docs/solution-boxes.md.");
+  return [o] { return run_box(*o); };
+}});
+
+}  // namespace
+}  // namespace solspace::cli

@@ -1,0 +1,145 @@
+// solspace verify PROBLEM.toml --box BOX.json [-n N] [--seed S] [--json]
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "solspace/box/report.hpp"
+#include "solspace/box/verify.hpp"
+#include "solspace/core/box_file.hpp"
+#include "solspace/core/error.hpp"
+
+namespace solspace::cli {
+namespace {
+
+constexpr int kExitViolates = 3;
+
+struct VerifyCliOptions {
+  std::string problem;
+  std::string box;
+  std::size_t n = 10000;
+  std::string method = "sobol";
+  std::uint64_t seed = 1;
+  double confidence = 0.95;
+  double target_purity = 0.99;
+  bool no_search = false;
+  std::size_t space_samples = 2000;
+  unsigned threads = 0;
+  bool json = false;
+};
+
+std::string design_text(const Problem& p, const std::vector<double>& x) {
+  std::string s;
+  for (std::size_t i = 0; i < x.size(); ++i) s += fmt::format("{}{} = {}", i ? ", " : "", p.variables[i].name, fmt_num(x[i], 7));
+  return s;
+}
+
+// Where the violating samples of one requirement lie: the variables whose
+// range among them is clearly narrower than the box.
+std::string where_text(const Problem& p, const Box& box, const Box& region) {
+  std::string s;
+  for (std::size_t i = 0; i < box.dims(); ++i) {
+    if (!(box.width(i) > 0.0) || region.width(i) > 0.9 * box.width(i)) continue;
+    s += fmt::format("{}{} in [{}, {}]", s.empty() ? "" : ", ", p.variables[i].name, fmt_num(region.lower(i), 5),
+                     fmt_num(region.upper(i), 5));
+  }
+  return s.empty() ? "throughout the box" : s;
+}
+
+int run_verify(const VerifyCliOptions& o) {
+  const LoadedProblem lp = load(o.problem, o.json);
+  const Problem& p = lp.problem;
+  const Box box = read_box_file(p, o.box);
+  VerifyOptions vo;
+  const auto method = sampling_method_from_string(o.method);
+  if (!method) throw InputError(fmt::format("--method: unknown sampling method '{}'", o.method));
+  vo.samples = o.n;
+  vo.method = *method;
+  vo.seed = o.seed;
+  vo.confidence = o.confidence;
+  vo.target_purity = o.target_purity;
+  vo.worst_case_search = !o.no_search;
+  vo.space_samples = o.space_samples;
+  EvaluatorOptions eo;
+  eo.threads = o.threads;
+  if (!o.json) eo.progress = progress_printer("verify");
+  Evaluator ev(lp.model, eo);
+  const Verification v = verify_box(p, ev, box, vo);
+  end_progress();
+  const int code = v.violates ? kExitViolates : 0;
+  if (o.json) {
+    fmt::print("{}\n", verification_json(p, v).dump(2));
+    return code;
+  }
+
+  fmt::print("box {} in problem '{}': {} designs ({}, seed {})\n", o.box, p.name, v.samples, to_string(vo.method), vo.seed);
+  fmt::print("good: {} of {} ({:.4f} %); bad: {}; failed evaluations: {}\n", v.good, v.samples, 100.0 * v.good_fraction(), v.bad,
+             v.failed);
+  fmt::print("good fraction a >= {:.5f} at {:g} % confidence (one-sided, Beta posterior); P(a >= {:g}) = {:.4f}\n",
+             v.statement.lower_bound, 100.0 * v.statement.confidence, v.statement.target, v.statement.probability);
+  if (v.failed) fmt::print("first failed evaluation: {}\n", v.first_error);
+  if (!v.failures.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& f : v.failures) {
+      const auto& req = p.requirements[f.requirement];
+      rows.push_back({req.id, req.describe(), std::to_string(f.count),
+                      fmt::format("{:.4f}", 100.0 * static_cast<double>(f.count) / static_cast<double>(v.samples)),
+                      fmt_num(f.worst_margin, 4), where_text(p, box, f.region)});
+    }
+    fmt::print("\nrequirements that fail in the sample:\n{}",
+               text_table({"requirement", "condition", "samples", "% of samples", "worst margin", "where"}, rows));
+  }
+  const WorstCaseResult& w = v.worst_case;
+  fmt::print("\n{}:\n", w.searched ? "worst-case search" : "worst sampled design (no search)");
+  if (w.found()) {
+    if (w.searched)
+      fmt::print("  {} evaluations: {} seeds ({} corners{}), {} local searches\n", w.evaluations, w.seeds, w.corners,
+                 w.all_corners ? ", all of them" : "", w.local_searches);
+    fmt::print("  worst design: {}\n", design_text(p, w.design));
+    if (w.failed) {
+      fmt::print("  its evaluation FAILED: {}\n", w.error);
+    } else {
+      std::vector<std::vector<std::string>> rows;
+      for (std::size_t k = 0; k < p.requirements.size(); ++k)
+        rows.push_back({p.requirements[k].id, p.requirements[k].describe(), fmt_num(w.margins[k], 5),
+                        w.margins[k] >= 0.0 ? "pass" : "FAIL"});
+      fmt::print("{}", text_table({"requirement", "condition", "margin", "result"}, rows));
+    }
+  }
+  if (v.retained) {
+    if (std::isnan(v.retained->share))
+      fmt::print("\nretained solution space: not estimated (no good design among {} design-space samples)\n", v.retained->space_samples);
+    else
+      fmt::print("\nretained solution space: {:.3g} % of the good designs in the design space lie in the box ({} good of {} design-space samples)\n",
+                 100.0 * v.retained->share, v.retained->space_good, v.retained->space_samples);
+  }
+  fmt::print("\n{} ({} evaluations, {:.3g} s)\n",
+             v.violates ? (w.violates && w.searched && v.bad == 0 && v.failed == 0
+                               ? "RESULT: VIOLATES: the worst-case search found a bad design in the box"
+                               : "RESULT: VIOLATES: the box holds bad designs")
+                        : "RESULT: OK: no bad design found in the sample or by the worst-case search",
+             v.evaluations, v.seconds);
+  return code;
+}
+
+SOLSPACE_COMMAND({"verify", "Verify a box independently: fresh sample, purity bound, failing requirements, worst case", 50,
+                  [](CLI::App& sub) {
+  auto o = std::make_shared<VerifyCliOptions>();
+  sub.add_option("PROBLEM", o->problem, "problem file (TOML)")->required();
+  sub.add_option("--box", o->box, "box JSON file (from solspace box, or any file with \"variables\")")->required();
+  sub.add_option("-n", o->n, "designs to sample in the box")->default_str("10000");
+  sub.add_option("--method", o->method, "sampling method: sobol|mc|lhs|sobol-shift|sobol-plain")->default_str("sobol");
+  sub.add_option("--seed", o->seed, "random seed")->default_str("1");
+  sub.add_option("--confidence", o->confidence, "confidence of the one-sided lower bound")->default_str("0.95");
+  sub.add_option("--target-purity", o->target_purity, "report P(good fraction >= this)")->default_str("0.99");
+  sub.add_flag("--no-search", o->no_search, "skip the worst-case search (sample only)");
+  sub.add_option("--space-samples", o->space_samples, "design-space samples for the retained solution space (0: skip)")
+      ->default_str("2000");
+  sub.add_option("--threads", o->threads, "worker threads (default: all hardware threads)");
+  sub.add_flag("--json", o->json, "print one JSON object instead of text");
+  sub.footer("Exit status: 0 when no bad design is found, 3 when the box holds a bad design (sample or worst case).\n"
+             "Example: solspace verify examples/crash2d/problem.toml --box out/crash-box.json -n 100000");
+  return [o] { return run_verify(*o); };
+}});
+
+}  // namespace
+}  // namespace solspace::cli

@@ -1,0 +1,122 @@
+#pragma once
+// Options of the solution-box optimiser and of the worst-case search, as
+// plain structs with IsValid() (in the manner of Ceres); algorithms are enums
+// with string names (in the manner of NLopt). docs/solution-boxes.md explains
+// every option.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "solspace/sampling/sampling.hpp"
+
+namespace solspace {
+
+enum class BoxMode {
+  certified,      // "certified": after the purity statement, a worst-case search finds no bad design in the box
+  probabilistic,  // "probabilistic": stops after the purity statement
+};
+std::string_view to_string(BoxMode m);
+std::optional<BoxMode> box_mode_from_string(std::string_view name);
+std::vector<std::string> box_mode_names();
+
+enum class TrimMethod {
+  greedy,   // "greedy": repeatedly the cheapest cut among all bad samples (fewest good lost, then most volume kept)
+  classic,  // "classic": each bad sample in turn, its own cheapest cut (Zimmermann & von Hoessle 2013)
+};
+std::string_view to_string(TrimMethod m);
+std::optional<TrimMethod> trim_method_from_string(std::string_view name);
+
+enum class LocalOptimizer {
+  bobyqa,       // "bobyqa": NLopt LN_BOBYQA (quadratic models, bound constraints)
+  cobyla,       // "cobyla": NLopt LN_COBYLA (linear models)
+  nelder_mead,  // "nelder-mead": NLopt LN_NELDERMEAD
+  sbplx,        // "sbplx": NLopt LN_SBPLX (Nelder-Mead on subspaces)
+};
+std::string_view to_string(LocalOptimizer m);
+std::optional<LocalOptimizer> local_optimizer_from_string(std::string_view name);
+
+// The search for the worst design in a box: the smallest worst normalised
+// requirement margin. All seeds are evaluated in batches (in parallel); then
+// corner descent and local searches refine the most critical ones.
+struct WorstCaseOptions {
+  // Every corner when the box has at most this many; otherwise this many
+  // chosen corners (pointed to by the margins' slopes, by the worst known
+  // designs, and at random), followed by a corner descent that flips one
+  // variable at a time while that makes the margin worse.
+  std::size_t max_corners = 256;
+  std::size_t local_starts = 4;          // local searches from the most critical distinct seeds
+  std::size_t local_evaluations = 0;     // per local search; 0: 20 (d + 1)
+  LocalOptimizer local_optimizer = LocalOptimizer::bobyqa;
+  double tolerance = 1e-7;               // relative to the box width, for the local search
+  std::uint64_t seed = 1;                // the random corners
+
+  bool IsValid(std::string* why = nullptr) const;
+};
+
+struct BoxIteration;
+
+struct BoxOptions {
+  BoxMode mode = BoxMode::certified;
+  std::uint64_t seed = 1;
+
+  // Designs sampled per iteration; 0: max(100, 10 d).
+  std::size_t samples_per_iteration = 0;
+  // The evaluation budget of the whole run (start search, phases, certification); 0: 3000 + 1000 d.
+  std::size_t max_evaluations = 0;
+  // Exploration ends when it has used this share of the budget at the latest.
+  double exploration_share = 0.6;
+
+  // Growth: each face moves out by rate x the variable's design-space width.
+  double initial_growth_rate = 0.05;
+  double min_growth_rate = 1e-3;
+  double max_growth_rate = 0.5;
+  // The rate adapts so that this fraction of the samples in the grown box is good.
+  double target_good_fraction = 0.8;
+  // Exploration ends when the box has not grown by more than stall_growth (as
+  // a relative geometric-mean edge) for stall_iterations iterations.
+  std::size_t stall_iterations = 6;
+  double stall_growth = 0.002;
+  std::size_t max_iterations = 500;  // exploration and consolidation iterations together
+
+  // The purity statement: P(good fraction >= target_purity) >= confidence.
+  double target_purity = 0.99;
+  double confidence = 0.95;
+
+  // Per variable (by name): fixed at a value (width zero), a minimum width (in
+  // the variable's unit), a weight in the size measure sum_i w_i log(width_i /
+  // range_i) (default 1; 0 means "width does not matter").
+  std::map<std::string, double> fixed;
+  std::map<std::string, double> min_widths;
+  std::map<std::string, double> weights;
+
+  TrimMethod trim = TrimMethod::greedy;
+  // Known bad samples stay excluded in later iterations (otherwise only the
+  // current iteration's samples shape the box, as in the 2013 algorithm).
+  bool remember_bad_samples = true;
+  SamplingMethod exploration_sampling = SamplingMethod::sobol;
+
+  // Certified mode: shrink against a found violation with the margin's slope
+  // at the violation (all faces of that point at once, as little volume lost
+  // as possible) rather than by one cut.
+  bool slope_trim = true;
+  // Certified mode: afterwards, push each face outward while the worst-case
+  // search on the added slab finds no violation.
+  bool refine = true;
+  double refine_share = 0.25;  // of the budget left after certification, at most
+  WorstCaseOptions worst_case;
+
+  // Called after every iteration (for progress output); may be empty.
+  std::function<void(const BoxIteration&)> on_iteration;
+
+  bool IsValid(std::string* why = nullptr) const;
+  // The resolved automatic values for a problem of d variables.
+  std::size_t samples_for(std::size_t d) const;
+  std::size_t budget_for(std::size_t d) const;
+};
+
+}  // namespace solspace

@@ -1,0 +1,55 @@
+#pragma once
+// What a box run hands on: the box file (JSON, read back by
+// core/box_file.hpp's read_box_file()), and the table of component
+// requirements in the manner of the paper's Table 6 (text rows and CSV).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solspace/box/optimizer.hpp"
+#include "solspace/box/retained.hpp"
+#include "solspace/box/verify.hpp"
+#include "solspace/core/box.hpp"
+#include "solspace/core/problem.hpp"
+
+namespace solspace {
+
+// The box file. Fields: problem, mode, certified, converged, message, seed,
+// variables {var: {lower, upper, unit}}, volume_fraction, purity {samples,
+// good, target, confidence, lower_bound, probability}, worst_case {design,
+// margins, worst_margin, requirement, violates, failed, searched,
+// evaluations, seeds, corners, local_searches}, evaluations, start_design,
+// start {method, detail, reference_good, evaluations}, history [{iteration,
+// phase, volume_fraction, good_fraction, growth_rate, samples, evaluations}],
+// options, and retained_solution_space when given.
+nlohmann::ordered_json box_json(const Problem& problem, const BoxResult& result, const BoxOptions& options,
+                                const RetainedSpace* retained = nullptr);
+
+// `solspace verify --json`: samples, good, bad, failed, good_fraction,
+// lower_bound, confidence, target, probability, failures [{requirement,
+// count, region {var: {lower, upper}}, worst_margin, worst_design}],
+// worst_case, violates, retained_solution_space, evaluations, seconds.
+nlohmann::ordered_json verification_json(const Problem& problem, const Verification& v);
+
+nlohmann::ordered_json worst_case_json(const Problem& problem, const WorstCaseResult& worst);
+nlohmann::ordered_json retained_json(const RetainedSpace& retained);
+nlohmann::ordered_json purity_json(const PurityStatement& purity);
+
+// One row of the component-requirements table.
+struct ComponentRequirement {
+  std::size_t number = 0;  // 1-based, in variable order
+  std::string variable;
+  std::string description;
+  std::string unit;
+  double lower = 0.0;
+  double upper = 0.0;
+  double width_percent = 0.0;  // width as a percentage of the design-space range (100 for a fixed range of width 0)
+};
+
+std::vector<ComponentRequirement> component_requirements(const Problem& problem, const Box& box);
+// Columns: number, variable, description, unit, lower, upper, width_percent.
+std::string component_requirements_csv(const Problem& problem, const Box& box);
+
+}  // namespace solspace

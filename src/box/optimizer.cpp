@@ -1,0 +1,463 @@
+#include "solspace/box/optimizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "solspace/box/growth.hpp"
+#include "solspace/box/rebalance.hpp"
+#include "solspace/box/trim.hpp"
+#include "solspace/core/error.hpp"
+#include "solspace/sampling/sampling.hpp"
+
+namespace solspace {
+
+std::string_view to_string(BoxPhase p) {
+  switch (p) {
+    case BoxPhase::explore: return "explore";
+    case BoxPhase::consolidate: return "consolidate";
+    case BoxPhase::certify: return "certify";
+    case BoxPhase::refine: return "refine";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Seed streams, so that every random step draws from its own sequence.
+constexpr std::uint64_t kStartStream = 1;
+constexpr std::uint64_t kExploreStream = 1000;
+constexpr std::uint64_t kConsolidateStream = 1'000'000;
+constexpr std::uint64_t kStatementStream = 2'000'000;
+constexpr std::uint64_t kSearchStream = 3'000'000;
+
+// One run of the optimiser: the state shared by its phases.
+class Run {
+ public:
+  Run(const Problem& p, Evaluator& ev, const BoxOptions& o)
+      : p_(p), ev_(ev), o_(o), d_(p.dims()), archive_(p.dims(), p.requirements.size()), ev0_(ev.evaluations()) {
+    space_ = p.design_space();
+    settings_.method = o.trim;
+    settings_.weights.assign(d_, 1.0);
+    settings_.min_widths.assign(d_, 0.0);
+    settings_.frozen.assign(d_, false);
+    for (const auto& [name, v] : o.fixed) {
+      const std::size_t i = *p.variable_index(name);
+      space_.set(i, v, v);
+      settings_.frozen[i] = true;
+    }
+    for (const auto& [name, w] : o.min_widths) settings_.min_widths[*p.variable_index(name)] = w;
+    for (const auto& [name, w] : o.weights) settings_.weights[*p.variable_index(name)] = w;
+    n_ = o.samples_for(d_);
+    budget_ = o.budget_for(d_);
+    r_.mode = o.mode;
+    r_.seed = o.seed;
+  }
+
+  BoxResult run(const std::optional<Box>& start_box);
+
+ private:
+  std::size_t used() const { return ev_.evaluations() - ev0_; }
+  std::size_t left() const { return budget_ > used() ? budget_ - used() : 0; }
+  double volume_fraction(const Box& b) const { return b.volume_fraction(p_.design_space()); }
+  // The geometric-mean edge relative to the design space, over the weighted free variables.
+  double mean_log_edge(const Box& b) const {
+    double s = 0.0, w = 0.0;
+    for (std::size_t i = 0; i < d_; ++i) {
+      if (settings_.is_frozen(i) || settings_.weight(i) == 0.0) continue;
+      const double range = p_.variables[i].upper - p_.variables[i].lower;
+      s += settings_.weight(i) * std::log(std::max(b.width(i), 1e-300) / (range > 0.0 ? range : 1.0));
+      w += settings_.weight(i);
+    }
+    return w > 0.0 ? s / w : 0.0;
+  }
+  void record(BoxPhase phase, std::size_t samples, std::size_t good, double growth) {
+    BoxIteration it;
+    it.iteration = r_.history.size() + 1;
+    it.phase = phase;
+    it.volume_fraction = volume_fraction(box_);
+    it.good_fraction = samples ? static_cast<double>(good) / static_cast<double>(samples) : 0.0;
+    it.growth_rate = growth;
+    it.samples = samples;
+    it.evaluations = used();
+    r_.history.push_back(it);
+    if (o_.on_iteration) o_.on_iteration(it);
+  }
+  std::size_t count_good(std::size_t first, std::size_t last) const {
+    std::size_t m = 0;
+    for (std::size_t i = first; i < last; ++i) m += archive_.good(i) ? 1 : 0;
+    return m;
+  }
+  // Rows [first, last) of the archive, split by class (failed counts as bad).
+  void split(std::size_t first, std::size_t last, std::vector<std::size_t>& good, std::vector<std::size_t>& bad) const {
+    for (std::size_t i = first; i < last; ++i) (archive_.good(i) ? good : bad).push_back(i);
+  }
+  // The bad designs a trim of `box` must exclude: every known one inside it,
+  // or only those of the current samples.
+  std::vector<std::size_t> bad_to_exclude(const Box& box, std::size_t first_current) const {
+    std::vector<std::size_t> bad;
+    for (auto i : archive_.inside(box, o_.remember_bad_samples ? 0 : first_current))
+      if (!archive_.good(i)) bad.push_back(i);
+    return bad;
+  }
+  WorstCaseOptions search_options() {
+    WorstCaseOptions w = o_.worst_case;
+    w.seed = derive_seed(o_.seed, kSearchStream + searches_);
+    ++searches_;
+    return w;
+  }
+
+  bool start(const std::optional<Box>& start_box);
+  void explore();
+  void consolidate();
+  bool certify(BoxPhase phase);
+  void refine();
+  bool fresh_statement();
+  void add_critical(const WorstCaseResult& wc, std::vector<double> slope) {
+    critical_.push_back({wc.design, face_sides(box_, wc.design), wc.worst_margin, std::move(slope)});
+  }
+  void pool_statement();
+  BoxResult finish();
+
+  const Problem& p_;
+  Evaluator& ev_;
+  const BoxOptions& o_;
+  std::size_t d_;
+  DesignArchive archive_;
+  std::size_t ev0_;
+  Box space_;  // the design space with fixed variables collapsed
+  TrimSettings settings_;
+  std::size_t n_ = 0;
+  std::size_t budget_ = 0;
+  Box box_;
+  // The purity pool: archive rows [pool_first_, pool_last_) drawn uniformly in
+  // box_ after its last change (empty when the box changed since).
+  std::size_t pool_first_ = 0;
+  std::size_t pool_last_ = 0;
+  std::size_t searches_ = 0;
+  // Points the worst-case searches found, with their margins' slopes: the
+  // linear model the refinement rebalances the box with.
+  std::vector<CriticalPoint> critical_;
+  BoxResult r_;
+  BoxSummary s_;
+  Clock::time_point t0_ = Clock::now();
+};
+
+
+bool Run::start(const std::optional<Box>& start_box) {
+  const auto t = Clock::now();
+  if (start_box) {
+    if (start_box->dims() != d_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box->dims(), d_));
+    box_ = start_box->intersection(space_);
+    for (std::size_t i = 0; i < d_; ++i)
+      if (settings_.is_frozen(i)) box_.set(i, space_.lower(i), space_.upper(i));
+    if (!box_.is_valid()) throw InputError("start box: it does not overlap the design space");
+    r_.start.design = box_.center();
+    r_.start.found = true;
+    r_.start.method = "start box";
+    r_.start.detail = "exploration starts from the given box";
+  } else {
+    StartOptions so;
+    so.seed = derive_seed(o_.seed, kStartStream);
+    so.local_optimizer = o_.worst_case.local_optimizer;
+    r_.start = find_start_design(p_, ev_, space_, p_.reference(), so, archive_, std::max<std::size_t>(1, budget_ / 4));
+    box_ = Box(r_.start.design, r_.start.design);
+  }
+  s_.start = {1, used(), seconds_since(t)};
+  if (!r_.start.found) {
+    r_.message = "no good design was found to start from: " + r_.start.detail;
+    return false;
+  }
+  return true;
+}
+
+void Run::explore() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  const GrowthSettings gs{o_.min_growth_rate, o_.max_growth_rate, o_.target_good_fraction};
+  const auto explore_budget = static_cast<std::size_t>(o_.exploration_share * static_cast<double>(budget_));
+  double rate = o_.initial_growth_rate;
+  double best_edge = -std::numeric_limits<double>::infinity();
+  std::size_t stall = 0, iterations = 0;
+  while (used() < explore_budget && r_.history.size() < o_.max_iterations) {
+    const std::size_t n = std::min(n_, left());
+    if (n == 0) break;
+    const Box grown = grow_box(box_, space_, rate, settings_.frozen);
+    const Matrix x = sample_box(o_.exploration_sampling, grown, n, derive_seed(o_.seed, kExploreStream + iterations));
+    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    ++iterations;
+    std::vector<std::size_t> good, bad;
+    split(first, archive_.size(), good, bad);
+    const TrimResult trimmed = trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), settings_);
+    if (trimmed.cuts) ++s_.sample_trims;
+    // A trim that keeps no good sample would throw the box away; keep the
+    // previous one instead (the growth rate drops with the good fraction).
+    if (trimmed.good_kept > 0) box_ = trimmed.box;
+    rate = adapt_growth_rate(rate, good.size(), n, gs);
+    record(BoxPhase::explore, n, good.size(), rate);
+    const double edge = mean_log_edge(box_);
+    if (edge > best_edge + std::log1p(o_.stall_growth)) {
+      best_edge = edge;
+      stall = 0;
+    } else if (++stall >= o_.stall_iterations) {
+      break;
+    }
+  }
+  s_.explore = {iterations, used() - e0, seconds_since(t)};
+}
+
+void Run::consolidate() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  std::size_t iterations = 0;
+  pool_first_ = pool_last_ = archive_.size();
+  while (left() > 0 && r_.history.size() < o_.max_iterations) {
+    const std::size_t n = std::min(n_, left());
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kConsolidateStream + iterations));
+    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    ++iterations;
+    pool_last_ = archive_.size();
+    const std::size_t batch_good = count_good(first, pool_last_);
+    record(BoxPhase::consolidate, n, batch_good, 0.0);
+    const std::size_t pool_good = count_good(pool_first_, pool_last_);
+    const std::size_t pool_n = pool_last_ - pool_first_;
+    if (purity_statement(pool_good, pool_n, o_.target_purity, o_.confidence).holds()) break;
+    if (pool_good < pool_n) {
+      // Bad samples: trim. The samples that shaped the box cannot vouch for
+      // it, so the statement starts again from fresh samples.
+      std::vector<std::size_t> good, bad;
+      split(pool_first_, pool_last_, good, bad);
+      const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad_to_exclude(box_, pool_first_)), settings_);
+      if (trimmed.cuts) ++s_.sample_trims;
+      box_ = trimmed.box;
+      r_.history.back().volume_fraction = volume_fraction(box_);
+      pool_first_ = pool_last_ = archive_.size();
+    }
+  }
+  s_.consolidate = {iterations, used() - e0, seconds_since(t)};
+}
+
+bool Run::certify(BoxPhase phase) {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  std::size_t iterations = 0;
+  bool ok = false;
+  for (;;) {
+    if (left() == 0) {
+      r_.message = "the evaluation budget was spent before the worst-case search found no violation";
+      break;
+    }
+    const std::size_t before = archive_.size();
+    r_.worst_case = find_worst_case(p_, ev_, box_, search_options(), &archive_, &archive_, left());
+    ++s_.searches;
+    ++iterations;
+    record(phase, archive_.size() - before, count_good(before, archive_.size()), 0.0);
+    const WorstCaseResult& wc = r_.worst_case;
+    if (!wc.violates) {
+      if (wc.budget_exhausted) {
+        r_.message = "the evaluation budget ran out during the worst-case search";
+        break;
+      }
+      // The tightest point of a certified box tells the refinement which faces cannot move freely.
+      if (o_.refine && wc.requirement < p_.requirements.size() && left() > d_)
+        add_critical(wc, margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_));
+      ok = true;
+      break;
+    }
+    // Shrink against the violation: with the margin's slope there, or (a
+    // failed design, no usable slope) by moving the point's faces in by about
+    // 1 % of their width.
+    std::optional<ViolationTrim> trimmed;
+    if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size()) {
+      auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
+      trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_);
+      add_critical(wc, std::move(slope));
+    }
+    if (!trimmed) {
+      std::vector<double> slope(d_, 0.0);
+      std::size_t faces = 0;
+      for (std::size_t i = 0; i < d_; ++i) {
+        const double w = box_.width(i);
+        if (!(w > 0.0)) continue;
+        if (std::fabs(wc.design[i] - box_.upper(i)) <= kOnFaceTolerance * w) slope[i] = -1.0 / w, ++faces;
+        else if (std::fabs(wc.design[i] - box_.lower(i)) <= kOnFaceTolerance * w) slope[i] = 1.0 / w, ++faces;
+      }
+      trimmed = trim_against_violation(box_, wc.design, -0.01 * static_cast<double>(std::max<std::size_t>(faces, 1)),
+                                       slope, settings_, 0.0);
+    }
+    if (!trimmed) {
+      r_.message = "the worst-case search found a violation that no allowed trim can exclude (fixed variables or minimum widths)";
+      break;
+    }
+    box_ = trimmed->box;
+    r_.history.back().volume_fraction = volume_fraction(box_);
+    ++s_.violation_trims;
+    pool_first_ = pool_last_ = archive_.size();  // the box changed: the pool no longer applies
+  }
+  BoxSummary::Phase& stats = phase == BoxPhase::refine ? s_.refine : s_.certify;
+  stats.iterations += iterations;
+  stats.evaluations += used() - e0;
+  stats.seconds += seconds_since(t);
+  return ok;
+}
+
+void Run::refine() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  const double refine_s0 = s_.refine.seconds;
+  // Keep enough for the fresh purity sample.
+  const std::size_t reserve = samples_for_statement(o_.target_purity, o_.confidence) + n_;
+  const std::size_t spend = left() > reserve ? static_cast<std::size_t>(o_.refine_share * static_cast<double>(left() - reserve)) : 0;
+  double trust = 0.25;
+  for (std::size_t round = 0; round < 50 && used() - e0 < spend && trust >= 1.0 / 64.0; ++round) {
+    const auto candidate = rebalance_box(box_, space_, critical_, settings_, trust);
+    if (!candidate) break;
+    const Box saved = box_;
+    const WorstCaseResult saved_worst = r_.worst_case;
+    const std::string saved_message = r_.message;
+    box_ = *candidate;
+    const bool ok = certify(BoxPhase::refine);
+    if (ok && weighted_log_size(box_, settings_) > weighted_log_size(saved, settings_) + 1e-9) {
+      pool_first_ = pool_last_ = archive_.size();  // a new box: the pool no longer applies
+      trust = std::min(2.0 * trust, 0.45);
+    } else {
+      box_ = saved;
+      r_.worst_case = saved_worst;
+      r_.message = saved_message;
+      trust *= 0.5;
+      if (!ok && left() == 0) break;
+    }
+  }
+  s_.refine.seconds = refine_s0 + seconds_since(t);
+}
+
+void Run::pool_statement() {
+  const std::size_t n = pool_last_ - pool_first_;
+  r_.purity = purity_statement(count_good(pool_first_, pool_last_), n, o_.target_purity, o_.confidence);
+}
+
+bool Run::fresh_statement() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  const std::size_t n = std::min(std::max(samples_for_statement(o_.target_purity, o_.confidence), n_), left());
+  if (n > 0) {
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + s_.statement.iterations));
+    pool_first_ = evaluate_into(p_, ev_, x, archive_);
+    pool_last_ = archive_.size();
+  }
+  ++s_.statement.iterations;
+  s_.statement.evaluations += used() - e0;
+  s_.statement.seconds += seconds_since(t);
+  pool_statement();
+  return r_.purity.good == r_.purity.samples;
+}
+
+BoxResult Run::run(const std::optional<Box>& start_box) {
+  if (start(start_box)) {
+    explore();
+    consolidate();
+    if (o_.mode == BoxMode::probabilistic) {
+      pool_statement();
+      r_.worst_case = worst_known_design(archive_, box_, pool_first_);
+      r_.converged = r_.purity.holds();
+      if (!r_.converged) r_.message = "the evaluation budget was spent before the purity statement held";
+    } else {
+      // Certify; then the statement from fresh samples. A bad design among
+      // them means the search missed a violation: certify again (the search
+      // starts from the known designs, so it finds that one).
+      for (int attempt = 0; attempt < 50; ++attempt) {
+        r_.certified = certify(BoxPhase::certify);
+        if (!r_.certified) break;
+        if (o_.refine && attempt == 0) refine();
+        if (pool_last_ > pool_first_) {
+          pool_statement();
+          break;
+        }
+        if (fresh_statement()) break;
+        r_.certified = false;
+        if (left() == 0) {
+          r_.message = "the evaluation budget was spent: the fresh purity sample holds bad designs the search had missed";
+          break;
+        }
+      }
+      if (r_.certified) {
+        r_.worst_case.searched = true;
+        r_.converged = r_.purity.holds();
+        if (!r_.converged)
+          r_.message = fmt::format("the box is certified, but its fresh sample of {} designs does not meet the purity statement",
+                                   r_.purity.samples);
+      } else if (pool_last_ == pool_first_) {
+        pool_statement();
+      }
+    }
+  }
+  return finish();
+}
+
+BoxResult Run::finish() {
+  r_.box = box_.dims() ? box_ : space_;
+  r_.volume_fraction = volume_fraction(r_.box);
+  r_.evaluations = used();
+  s_.problem = p_.name;
+  s_.mode = o_.mode;
+  for (const auto& v : p_.variables) {
+    s_.variables.push_back(v.name);
+    s_.units.push_back(v.unit);
+  }
+  for (const auto& q : p_.requirements) s_.requirement_ids.push_back(q.id);
+  s_.box = r_.box;
+  s_.design_space = p_.design_space();
+  s_.volume_fraction = r_.volume_fraction;
+  s_.start_method = r_.start.method;
+  s_.start_detail = r_.start.detail;
+  s_.purity = r_.purity;
+  s_.worst_case = r_.worst_case;
+  s_.evaluations = r_.evaluations;
+  s_.budget = budget_;
+  s_.samples_per_iteration = n_;
+  s_.seconds = seconds_since(t0_);
+  s_.certified = r_.certified;
+  s_.converged = r_.converged;
+  s_.message = r_.message;
+  r_.summary = s_;
+  return std::move(r_);
+}
+
+}  // namespace
+
+BoxOptimizer::BoxOptimizer(const Problem& problem, Evaluator& evaluator, BoxOptions options)
+    : problem_(problem), evaluator_(evaluator), options_(std::move(options)) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw InputError("box options: " + why);
+  auto check = [&](const std::map<std::string, double>& m, const char* what) {
+    for (const auto& [name, v] : m) {
+      const auto i = problem.variable_index(name);
+      if (!i) throw InputError(fmt::format("box options: {}: unknown variable '{}' (not in problem '{}')", what, name, problem.name));
+      const auto& var = problem.variables[*i];
+      if (std::string_view(what) == "fixed" && (v < var.lower || v > var.upper))
+        throw InputError(fmt::format("box options: fixed: {} = {} lies outside its design-space range [{}, {}]", name, v, var.lower, var.upper));
+      if (std::string_view(what) == "minimum width" && v > var.upper - var.lower)
+        throw InputError(fmt::format("box options: minimum width: {} = {} exceeds its design-space range {}", name, v, var.upper - var.lower));
+    }
+  };
+  check(options_.fixed, "fixed");
+  check(options_.min_widths, "minimum width");
+  check(options_.weights, "weight");
+}
+
+BoxResult BoxOptimizer::run(const std::optional<Box>& start_box) {
+  Run run(problem_, evaluator_, options_);
+  return run.run(start_box);
+}
+
+BoxResult optimize_box(const Problem& problem, Evaluator& evaluator, const BoxOptions& options,
+                       const std::optional<Box>& start_box) {
+  return BoxOptimizer(problem, evaluator, options).run(start_box);
+}
+
+}  // namespace solspace

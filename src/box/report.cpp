@@ -1,0 +1,163 @@
+#include "solspace/box/report.hpp"
+
+#include <cmath>
+
+#include "solspace/core/csv.hpp"
+
+namespace solspace {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// JSON has no infinity or NaN: such numbers are written as null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json design_object(const Problem& p, const std::vector<double>& x) {
+  json j = json::object();
+  for (std::size_t i = 0; i < p.variables.size() && i < x.size(); ++i) j[p.variables[i].name] = x[i];
+  return j;
+}
+
+}  // namespace
+
+json purity_json(const PurityStatement& s) {
+  return json{{"samples", s.samples},         {"good", s.good},
+              {"target", s.target},           {"confidence", s.confidence},
+              {"lower_bound", s.lower_bound}, {"probability", s.probability},
+              {"holds", s.holds()}};
+}
+
+json worst_case_json(const Problem& p, const WorstCaseResult& w) {
+  json j;
+  j["design"] = design_object(p, w.design);
+  j["margins"] = json::object();
+  for (std::size_t k = 0; k < p.requirements.size() && k < w.margins.size(); ++k) j["margins"][p.requirements[k].id] = number(w.margins[k]);
+  j["worst_margin"] = w.found() ? number(w.worst_margin) : json(nullptr);
+  j["requirement"] = w.requirement < p.requirements.size() ? json(p.requirements[w.requirement].id) : json(nullptr);
+  j["violates"] = w.violates;
+  j["failed"] = w.failed;
+  if (w.failed) j["error"] = w.error;
+  j["searched"] = w.searched;
+  j["evaluations"] = w.evaluations;
+  j["seeds"] = w.seeds;
+  j["corners"] = w.corners;
+  j["all_corners"] = w.all_corners;
+  j["local_searches"] = w.local_searches;
+  return j;
+}
+
+json retained_json(const RetainedSpace& r) {
+  return json{{"share", number(r.share)},
+              {"direct_share", number(r.direct_share)},
+              {"space_samples", r.space_samples},
+              {"space_good", r.space_good},
+              {"space_good_inside", r.space_good_inside},
+              {"space_good_fraction", number(r.space_good_fraction)},
+              {"box_good_fraction", number(r.box_good_fraction)},
+              {"evaluations", r.evaluations}};
+}
+
+json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const RetainedSpace* retained) {
+  json j;
+  j["problem"] = p.name;
+  j["mode"] = std::string(to_string(r.mode));
+  j["certified"] = r.certified;
+  j["converged"] = r.converged;
+  j["message"] = r.message;
+  j["seed"] = r.seed;
+  j["variables"] = json::object();
+  for (std::size_t i = 0; i < p.variables.size(); ++i)
+    j["variables"][p.variables[i].name] = json{{"lower", r.box.lower(i)}, {"upper", r.box.upper(i)}, {"unit", p.variables[i].unit}};
+  j["volume_fraction"] = r.volume_fraction;
+  j["purity"] = purity_json(r.purity);
+  j["worst_case"] = worst_case_json(p, r.worst_case);
+  j["evaluations"] = r.evaluations;
+  j["start_design"] = design_object(p, r.start.design);
+  j["start"] = json{{"method", r.start.method},
+                    {"detail", r.start.detail},
+                    {"reference_good", r.start.reference_good},
+                    {"reference_violations", r.start.reference_violations},
+                    {"evaluations", r.start.evaluations}};
+  j["history"] = json::array();
+  for (const auto& h : r.history)
+    j["history"].push_back(json{{"iteration", h.iteration},
+                                {"phase", std::string(to_string(h.phase))},
+                                {"volume_fraction", h.volume_fraction},
+                                {"good_fraction", h.good_fraction},
+                                {"growth_rate", h.growth_rate},
+                                {"samples", h.samples},
+                                {"evaluations", h.evaluations}});
+  if (retained) j["retained_solution_space"] = retained_json(*retained);
+  json opt;
+  opt["samples_per_iteration"] = r.summary.samples_per_iteration;
+  opt["budget"] = r.summary.budget;
+  opt["target_purity"] = o.target_purity;
+  opt["confidence"] = o.confidence;
+  opt["growth_rate"] = json{{"initial", o.initial_growth_rate}, {"min", o.min_growth_rate}, {"max", o.max_growth_rate}};
+  opt["target_good_fraction"] = o.target_good_fraction;
+  opt["trim"] = std::string(to_string(o.trim));
+  opt["fixed"] = o.fixed;
+  opt["min_widths"] = o.min_widths;
+  opt["weights"] = o.weights;
+  j["options"] = opt;
+  return j;
+}
+
+json verification_json(const Problem& p, const Verification& v) {
+  json j;
+  j["problem"] = p.name;
+  j["variables"] = json::object();
+  for (std::size_t i = 0; i < p.variables.size(); ++i)
+    j["variables"][p.variables[i].name] = json{{"lower", v.box.lower(i)}, {"upper", v.box.upper(i)}, {"unit", p.variables[i].unit}};
+  j["samples"] = v.samples;
+  j["good"] = v.good;
+  j["bad"] = v.bad;
+  j["failed"] = v.failed;
+  if (v.failed) j["first_error"] = v.first_error;
+  j["good_fraction"] = v.good_fraction();
+  j["lower_bound"] = v.statement.lower_bound;
+  j["confidence"] = v.statement.confidence;
+  j["target"] = v.statement.target;
+  j["probability"] = v.statement.probability;
+  j["failures"] = json::array();
+  for (const auto& f : v.failures) {
+    json region = json::object();
+    for (std::size_t i = 0; i < p.variables.size(); ++i)
+      region[p.variables[i].name] = json{{"lower", f.region.lower(i)}, {"upper", f.region.upper(i)}};
+    j["failures"].push_back(json{{"requirement", p.requirements[f.requirement].id},
+                                 {"condition", p.requirements[f.requirement].describe()},
+                                 {"count", f.count},
+                                 {"region", region},
+                                 {"worst_margin", number(f.worst_margin)},
+                                 {"worst_design", design_object(p, f.worst_design)}});
+  }
+  j["worst_case"] = worst_case_json(p, v.worst_case);
+  j["violates"] = v.violates;
+  if (v.retained) j["retained_solution_space"] = retained_json(*v.retained);
+  j["evaluations"] = v.evaluations;
+  j["seconds"] = v.seconds;
+  return j;
+}
+
+std::vector<ComponentRequirement> component_requirements(const Problem& p, const Box& box) {
+  std::vector<ComponentRequirement> rows;
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    const auto& v = p.variables[i];
+    const double range = v.upper - v.lower;
+    rows.push_back({i + 1, v.name, v.description, v.unit, box.lower(i), box.upper(i),
+                    range > 0.0 ? 100.0 * box.width(i) / range : 100.0});
+  }
+  return rows;
+}
+
+std::string component_requirements_csv(const Problem& p, const Box& box) {
+  CsvWriter w({"number", "variable", "description", "unit", "lower", "upper", "width_percent"});
+  for (const auto& r : component_requirements(p, box)) {
+    w.field(static_cast<long long>(r.number)).field(r.variable).field(r.description).field(r.unit);
+    w.field(r.lower).field(r.upper).field(r.width_percent);
+    w.end_row();
+  }
+  return w.str();
+}
+
+}  // namespace solspace

@@ -1,0 +1,82 @@
+#include "solspace/box/verify.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "solspace/box/archive.hpp"
+#include "solspace/core/error.hpp"
+
+namespace solspace {
+
+bool VerifyOptions::IsValid(std::string* why) const {
+  auto fail = [&](std::string m) {
+    if (why) *why = std::move(m);
+    return false;
+  };
+  if (samples < 1) return fail("samples must be at least 1");
+  if (!(target_purity > 0.0 && target_purity < 1.0)) return fail(fmt::format("target purity must lie strictly between 0 and 1, not {}", target_purity));
+  if (!(confidence > 0.0 && confidence < 1.0)) return fail(fmt::format("confidence must lie strictly between 0 and 1, not {}", confidence));
+  return worst_case.IsValid(why);
+}
+
+Verification verify_box(const Problem& problem, Evaluator& evaluator, const Box& box, const VerifyOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("verify options: " + why);
+  if (box.dims() != problem.dims()) throw InputError(fmt::format("verify: the box has {} variables, the problem {}", box.dims(), problem.dims()));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t e0 = evaluator.evaluations();
+  Verification v;
+  v.box = box;
+  DesignArchive archive(problem.dims(), problem.requirements.size());
+  evaluate_into(problem, evaluator, sample_box(o.method, box, o.samples, derive_seed(o.seed, 1)), archive);
+  v.samples = archive.size();
+  std::vector<RequirementFailures> per(problem.requirements.size());
+  for (std::size_t k = 0; k < per.size(); ++k) per[k].requirement = k;
+  for (std::size_t i = 0; i < archive.size(); ++i) {
+    switch (archive.design_class(i)) {
+      case DesignClass::good: ++v.good; continue;
+      case DesignClass::failed:
+        if (v.failed++ == 0) v.first_error = archive.error(i);
+        continue;
+      case DesignClass::bad: ++v.bad; break;
+    }
+    const auto x = archive.design(i);
+    const auto m = archive.margins(i);
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      if (!(m[k] < 0.0)) continue;
+      RequirementFailures& f = per[k];
+      if (f.count++ == 0) {
+        f.region = Box(std::vector<double>(x.begin(), x.end()), std::vector<double>(x.begin(), x.end()));
+        f.worst_margin = m[k];
+        f.worst_design.assign(x.begin(), x.end());
+      }
+      for (std::size_t j = 0; j < x.size(); ++j) f.region.set(j, std::min(f.region.lower(j), x[j]), std::max(f.region.upper(j), x[j]));
+      if (m[k] < f.worst_margin) {
+        f.worst_margin = m[k];
+        f.worst_design.assign(x.begin(), x.end());
+      }
+    }
+  }
+  for (auto& f : per)
+    if (f.count) v.failures.push_back(f);
+  std::stable_sort(v.failures.begin(), v.failures.end(), [](const auto& a, const auto& b) { return a.count > b.count; });
+  v.statement = purity_statement(v.good, v.samples, o.target_purity, o.confidence);
+
+  if (o.worst_case_search) {
+    WorstCaseOptions w = o.worst_case;
+    w.seed = derive_seed(o.seed, 2);
+    v.worst_case = find_worst_case(problem, evaluator, box, w, &archive, nullptr);
+  } else {
+    v.worst_case = worst_known_design(archive, box);
+  }
+  v.violates = v.bad > 0 || v.failed > 0 || v.worst_case.violates;
+  if (o.space_samples > 0)
+    v.retained = estimate_retained_space(problem, evaluator, box, v.good_fraction(), o.space_samples, derive_seed(o.seed, 3));
+  v.evaluations = evaluator.evaluations() - e0;
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return v;
+}
+
+}  // namespace solspace
