@@ -108,6 +108,7 @@ class Run {
   WorstCaseOptions search_options() {
     WorstCaseOptions w = o_.worst_case;
     w.seed = derive_seed(o_.seed, kSearchStream + searches_);
+    if (o_.refine) w.critical_designs = std::min<std::size_t>(d_, 8);
     ++searches_;
     return w;
   }
@@ -118,9 +119,16 @@ class Run {
   bool certify(BoxPhase phase);
   void refine();
   bool fresh_statement();
-  void add_critical(const WorstCaseResult& wc, std::vector<double> slope) {
-    critical_.push_back({wc.design, face_sides(box_, wc.design), wc.worst_margin, std::move(slope)});
+  // A critical point for the refinement: where it lies on the box's faces,
+  // its worst margin and that margin's slope (d evaluations unless given).
+  void add_critical(const std::vector<double>& x, const std::vector<double>& margins, double worst,
+                    std::vector<double> slope = {}) {
+    if (margins.empty()) return;
+    const auto req = static_cast<std::size_t>(std::min_element(margins.begin(), margins.end()) - margins.begin());
+    if (slope.empty()) slope = margin_slope(p_, ev_, box_, x, margins, req, &archive_);
+    critical_.push_back({x, face_sides(box_, x), worst, std::move(slope)});
   }
+  bool precheck(Box& candidate);
   void pool_statement();
   BoxResult finish();
 
@@ -139,6 +147,10 @@ class Run {
   // box_ after its last change (empty when the box changed since).
   std::size_t pool_first_ = 0;
   std::size_t pool_last_ = 0;
+  // The boxes whose purity was tested in turn, counting the current one: in
+  // consolidation, and (certified mode, separately) after certification.
+  std::size_t boxes_tested_ = 1;
+  std::size_t certified_tested_ = 0;
   std::size_t searches_ = 0;
   // Points the worst-case searches found, with their margins' slopes: the
   // linear model the refinement rebalances the box with.
@@ -193,11 +205,20 @@ void Run::explore() {
     ++iterations;
     std::vector<std::size_t> good, bad;
     split(first, archive_.size(), good, bad);
-    const TrimResult trimmed = trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), settings_);
-    if (trimmed.cuts) ++s_.sample_trims;
-    // A trim that keeps no good sample would throw the box away; keep the
-    // previous one instead (the growth rate drops with the good fraction).
-    if (trimmed.good_kept > 0) box_ = trimmed.box;
+    // An overshoot (far fewer good samples than aimed at) leaves too few
+    // samples to trim the large grown box reliably: keep the previous box and
+    // grow less (the bad samples are remembered). At the smallest rate, or
+    // when the trim keeps no good sample, there is nothing better to do.
+    const double good_fraction = static_cast<double>(good.size()) / static_cast<double>(n);
+    const bool overshoot = good_fraction < o_.overshoot_fraction * o_.target_good_fraction && rate > o_.min_growth_rate;
+    if (!overshoot) {
+      const TrimResult trimmed =
+          trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), settings_);
+      if (trimmed.cuts) ++s_.sample_trims;
+      if (trimmed.good_kept > 0) box_ = trimmed.box;
+    } else {
+      ++s_.rollbacks;
+    }
     rate = adapt_growth_rate(rate, good.size(), n, gs);
     record(BoxPhase::explore, n, good.size(), rate);
     const double edge = mean_log_edge(box_);
@@ -226,8 +247,20 @@ void Run::consolidate() {
     record(BoxPhase::consolidate, n, batch_good, 0.0);
     const std::size_t pool_good = count_good(pool_first_, pool_last_);
     const std::size_t pool_n = pool_last_ - pool_first_;
-    if (purity_statement(pool_good, pool_n, o_.target_purity, o_.confidence).holds()) break;
-    if (pool_good < pool_n) {
+    const PurityStatement st = purity_statement(pool_good, pool_n, o_.target_purity, o_.confidence, boxes_tested_);
+    if (st.holds()) break;
+    // In certified mode the worst-case search decides the box and a fresh
+    // sample gives the statement; one clean batch is enough to hand over.
+    if (o_.mode == BoxMode::certified && o_.certified_consolidation && batch_good == n) break;
+    if (o_.mode == BoxMode::certified && o_.certified_consolidation && iterations >= o_.certified_consolidation) break;
+    // Trim when the pool says the box is more likely below the target than
+    // above it; otherwise sample on (a trim would restart the statement with
+    // a stricter level, and cut away volume that may well be good).
+    // A pool four times the size an all-good statement would need is enough
+    // evidence either way: a box that has not passed by then is trimmed.
+    const bool likely_below = st.probability < o_.trim_below_probability;
+    const bool pool_full = pool_n >= 4 * samples_for_statement(o_.target_purity, st.required);
+    if (pool_good < pool_n && (likely_below || pool_full)) {
       // Bad samples: trim. The samples that shaped the box cannot vouch for
       // it, so the statement starts again from fresh samples.
       std::vector<std::size_t> good, bad;
@@ -237,6 +270,7 @@ void Run::consolidate() {
       box_ = trimmed.box;
       r_.history.back().volume_fraction = volume_fraction(box_);
       pool_first_ = pool_last_ = archive_.size();
+      ++boxes_tested_;
     }
   }
   s_.consolidate = {iterations, used() - e0, seconds_since(t)};
@@ -263,9 +297,11 @@ bool Run::certify(BoxPhase phase) {
         r_.message = "the evaluation budget ran out during the worst-case search";
         break;
       }
-      // The tightest point of a certified box tells the refinement which faces cannot move freely.
-      if (o_.refine && wc.requirement < p_.requirements.size() && left() > d_)
-        add_critical(wc, margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_));
+      // The tightest points of a certified box tell the refinement which
+      // faces cannot move freely.
+      if (o_.refine)
+        for (const auto& c : wc.critical)
+          if (left() > d_) add_critical(c.design, c.margins, c.worst_margin);
       ok = true;
       break;
     }
@@ -276,7 +312,7 @@ bool Run::certify(BoxPhase phase) {
     if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size()) {
       auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
       trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_);
-      add_critical(wc, std::move(slope));
+      add_critical(wc.design, wc.margins, wc.worst_margin, std::move(slope));
     }
     if (!trimmed) {
       std::vector<double> slope(d_, 0.0);
@@ -306,21 +342,66 @@ bool Run::certify(BoxPhase phase) {
   return ok;
 }
 
+// Where the known critical points go when the box becomes `candidate`: a
+// cheap first test of a candidate (one batch) before the full search. The
+// linear model is optimistic where margins curve down, so a candidate on the
+// model's boundary often violates slightly; it is then trimmed against the
+// worst moved point (which becomes a critical point) and tested again.
+// Returns false when the candidate had to be given up.
+bool Run::precheck(Box& candidate) {
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    if (critical_.empty() || left() < critical_.size() + d_) return true;
+    Matrix x(static_cast<Eigen::Index>(critical_.size()), static_cast<Eigen::Index>(d_));
+    for (std::size_t k = 0; k < critical_.size(); ++k)
+      for (std::size_t i = 0; i < d_; ++i) {
+        const auto& c = critical_[k];
+        double v = c.design[i];
+        if (c.sides[i] == FaceSide::lower) v = candidate.lower(i);
+        else if (c.sides[i] == FaceSide::upper) v = candidate.upper(i);
+        x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = std::clamp(v, candidate.lower(i), candidate.upper(i));
+      }
+    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    s_.refine.evaluations += static_cast<std::size_t>(x.rows());
+    std::size_t worst = first;
+    for (std::size_t i = first; i < archive_.size(); ++i)
+      if (archive_.worst_margin(i) < archive_.worst_margin(worst)) worst = i;
+    if (archive_.worst_margin(worst) >= 0.0) return true;
+    if (archive_.design_class(worst) != DesignClass::bad) return false;
+    const auto xd = archive_.design(worst);
+    const auto m = archive_.margins(worst);
+    const std::vector<double> point(xd.begin(), xd.end());
+    const Box saved = box_;
+    box_ = candidate;  // the point lies on the candidate's faces
+    add_critical(point, std::vector<double>(m.begin(), m.end()), archive_.worst_margin(worst));
+    box_ = saved;
+    const auto trimmed = trim_against_violation(candidate, point, critical_.back().margin, critical_.back().slope, settings_);
+    if (!trimmed) return false;
+    candidate = trimmed->box;
+  }
+  return false;
+}
+
 void Run::refine() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
   const double refine_s0 = s_.refine.seconds;
   // Keep enough for the fresh purity sample.
-  const std::size_t reserve = samples_for_statement(o_.target_purity, o_.confidence) + n_;
+  const std::size_t reserve = samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_ + 1)) + n_;
   const std::size_t spend = left() > reserve ? static_cast<std::size_t>(o_.refine_share * static_cast<double>(left() - reserve)) : 0;
   double trust = 0.25;
   for (std::size_t round = 0; round < 50 && used() - e0 < spend && trust >= 1.0 / 64.0; ++round) {
-    const auto candidate = rebalance_box(box_, space_, critical_, settings_, trust);
+    auto candidate = rebalance_box(box_, space_, critical_, settings_, trust);
     if (!candidate) break;
+    if (!precheck(*candidate) || !(weighted_log_size(*candidate, settings_) > weighted_log_size(box_, settings_))) {
+      trust *= 0.5;
+      continue;
+    }
     const Box saved = box_;
     const WorstCaseResult saved_worst = r_.worst_case;
     const std::string saved_message = r_.message;
     box_ = *candidate;
+    // Violations the model did not know are trimmed away (and join the
+    // model); the certified result is kept only when it is larger.
     const bool ok = certify(BoxPhase::refine);
     if (ok && weighted_log_size(box_, settings_) > weighted_log_size(saved, settings_) + 1e-9) {
       pool_first_ = pool_last_ = archive_.size();  // a new box: the pool no longer applies
@@ -338,13 +419,16 @@ void Run::refine() {
 
 void Run::pool_statement() {
   const std::size_t n = pool_last_ - pool_first_;
-  r_.purity = purity_statement(count_good(pool_first_, pool_last_), n, o_.target_purity, o_.confidence);
+  r_.purity = purity_statement(count_good(pool_first_, pool_last_), n, o_.target_purity, o_.confidence,
+                               o_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_);
 }
 
 bool Run::fresh_statement() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
-  const std::size_t n = std::min(std::max(samples_for_statement(o_.target_purity, o_.confidence), n_), left());
+  ++certified_tested_;  // a new box
+  const std::size_t n = std::min(
+      std::max(samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_)), n_), left());
   if (n > 0) {
     const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + s_.statement.iterations));
     pool_first_ = evaluate_into(p_, ev_, x, archive_);
@@ -374,10 +458,9 @@ BoxResult Run::run(const std::optional<Box>& start_box) {
         r_.certified = certify(BoxPhase::certify);
         if (!r_.certified) break;
         if (o_.refine && attempt == 0) refine();
-        if (pool_last_ > pool_first_) {
-          pool_statement();
-          break;
-        }
+        // The statement rests on a fresh sample drawn after certification,
+        // never on the consolidation samples (they were tested in their own
+        // sequence, and the search started from them).
         if (fresh_statement()) break;
         r_.certified = false;
         if (left() == 0) {
@@ -391,7 +474,7 @@ BoxResult Run::run(const std::optional<Box>& start_box) {
         if (!r_.converged)
           r_.message = fmt::format("the box is certified, but its fresh sample of {} designs does not meet the purity statement",
                                    r_.purity.samples);
-      } else if (pool_last_ == pool_first_) {
+      } else {
         pool_statement();
       }
     }

@@ -71,12 +71,15 @@ bool BoxOptions::IsValid(std::string* why) const {
     return fail(why, fmt::format("initial_growth_rate ({}) must lie between the growth-rate bounds [{}, {}]",
                                  initial_growth_rate, min_growth_rate, max_growth_rate));
   if (!in_open_unit(target_good_fraction)) return fail(why, "target_good_fraction must lie in (0, 1)");
+  if (!(overshoot_fraction >= 0.0 && overshoot_fraction < 1.0)) return fail(why, "overshoot_fraction must lie in [0, 1)");
   if (stall_iterations < 1) return fail(why, "stall_iterations must be at least 1");
   if (!(stall_growth >= 0.0)) return fail(why, "stall_growth must not be negative");
   if (max_iterations < 1) return fail(why, "max_iterations must be at least 1");
   if (!in_open_unit(target_purity))
     return fail(why, fmt::format("target purity must lie strictly between 0 and 1, not {}", target_purity));
   if (!in_open_unit(confidence)) return fail(why, fmt::format("confidence must lie strictly between 0 and 1, not {}", confidence));
+  if (!(trim_below_probability > 0.0 && trim_below_probability <= 1.0))
+    return fail(why, "trim_below_probability must lie in (0, 1]");
   for (const auto& [name, v] : fixed)
     if (!std::isfinite(v)) return fail(why, fmt::format("fixed value of '{}' must be finite", name));
   for (const auto& [name, v] : min_widths)

@@ -69,13 +69,22 @@ double inverse_regularized_incomplete_beta(double a, double b, double p) {
   return 0.5 * (lo + hi);
 }
 
-PurityStatement purity_statement(std::size_t good, std::size_t samples, double target, double confidence) {
+double required_probability(double confidence, std::size_t k) {
+  if (k == 0) throw std::invalid_argument("required_probability: boxes are counted from 1");
+  const double kd = static_cast<double>(k);
+  return 1.0 - (1.0 - confidence) * 6.0 / (M_PI * M_PI * kd * kd);
+}
+
+PurityStatement purity_statement(std::size_t good, std::size_t samples, double target, double confidence,
+                                 std::size_t boxes_tested) {
   if (good > samples) throw std::invalid_argument("purity_statement: more good designs than samples");
   PurityStatement s;
   s.samples = samples;
   s.good = good;
   s.target = target;
   s.confidence = confidence;
+  s.boxes_tested = boxes_tested;
+  s.required = boxes_tested > 0 ? required_probability(confidence, boxes_tested) : confidence;
   const double a = static_cast<double>(good) + 1.0;
   const double b = static_cast<double>(samples - good) + 1.0;
   s.probability = 1.0 - regularized_incomplete_beta(a, b, target);

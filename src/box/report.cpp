@@ -24,6 +24,7 @@ json purity_json(const PurityStatement& s) {
   return json{{"samples", s.samples},         {"good", s.good},
               {"target", s.target},           {"confidence", s.confidence},
               {"lower_bound", s.lower_bound}, {"probability", s.probability},
+              {"required", s.required},       {"boxes_tested", s.boxes_tested},
               {"holds", s.holds()}};
 }
 

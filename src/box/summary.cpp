@@ -9,8 +9,11 @@ namespace {
 
 std::string purity_text(const PurityStatement& p) {
   if (p.samples == 0) return "no purity sample";
-  return fmt::format("{} of {} fresh samples good; P(a >= {:g}) = {:.4f}; a >= {:.4f} at {:g} % confidence", p.good,
-                     p.samples, p.target, p.probability, p.lower_bound, 100.0 * p.confidence);
+  std::string s = fmt::format("{} of {} fresh samples good; P(a >= {:g}) = {:.4f}; a >= {:.4f} at {:g} % confidence", p.good,
+                              p.samples, p.target, p.probability, p.lower_bound, 100.0 * p.confidence);
+  if (p.boxes_tested > 0)
+    s += fmt::format(" (box {} tested in turn: P >= {:.5f} required)", p.boxes_tested, p.required);
+  return s;
 }
 
 std::string worst_text(const BoxSummary& s) {
@@ -53,8 +56,9 @@ std::string BoxSummary::FullReport() const {
   row("statement", statement);
   out += fmt::format("  {:<12} {:>10} {:>12} {:>10.3f}   (budget {}, {} samples per iteration)\n", "total", "", evaluations,
                      seconds, budget, samples_per_iteration);
-  out += fmt::format("  trims                  {} against bad samples, {} against violations; {} worst-case searches\n",
-                     sample_trims, violation_trims, searches);
+  out += fmt::format("  trims                  {} against bad samples, {} against violations; {} worst-case searches; "
+                     "{} overshoots undone\n",
+                     sample_trims, violation_trims, searches, rollbacks);
   double log_edge = 0.0;
   std::size_t free = 0;
   for (std::size_t i = 0; i < box.dims(); ++i)

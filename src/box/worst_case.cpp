@@ -49,6 +49,8 @@ class Search {
 
   void consider(std::span<const double> x, std::span<const double> margins, double worst, bool failed,
                 const std::string& error) {
+    if (keep_examined_ && !failed && std::isfinite(worst))
+      examined_.push_back({std::vector<double>(x.begin(), x.end()), std::vector<double>(margins.begin(), margins.end()), worst});
     if (result_.found() && !(worst < result_.worst_margin)) return;
     result_.design.assign(x.begin(), x.end());
     result_.margins.assign(margins.begin(), margins.end());
@@ -94,6 +96,30 @@ class Search {
   std::size_t budget_;
   std::vector<std::size_t> free_;
   WorstCaseResult result_;
+
+ public:
+  bool keep_examined_ = false;
+  std::vector<ExaminedDesign> examined_;
+
+  // The most critical examined designs, one per pattern of faces.
+  void pick_critical(std::size_t k) {
+    std::stable_sort(examined_.begin(), examined_.end(), [](const ExaminedDesign& a, const ExaminedDesign& b) {
+      return a.worst_margin < b.worst_margin;
+    });
+    std::set<std::vector<char>> patterns;
+    for (auto& e : examined_) {
+      if (result_.critical.size() >= k) break;
+      std::vector<char> pattern(box_.dims(), 0);
+      for (std::size_t i = 0; i < box_.dims(); ++i) {
+        const double w = box_.width(i);
+        if (!(w > 0.0)) continue;
+        if (std::fabs(e.design[i] - box_.upper(i)) <= 1e-6 * w) pattern[i] = 2;
+        else if (std::fabs(e.design[i] - box_.lower(i)) <= 1e-6 * w) pattern[i] = 1;
+      }
+      if (patterns.insert(pattern).second) result_.critical.push_back(std::move(e));
+    }
+    examined_.clear();
+  }
 };
 
 using Corner = std::vector<char>;  // one bit per free variable: 1 = upper face
@@ -240,6 +266,7 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
                                 std::size_t budget) {
   Search s(problem, evaluator, box, record, budget);
   s.result().searched = true;
+  s.keep_examined_ = options.critical_designs > 0;
   const std::size_t nf = s.free_dims();
 
   // Known designs in the box: free seeds. (Indices are taken before this
@@ -302,7 +329,11 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
   const auto w = s.evaluate(seeds);
   s.result().seeds += w.size();
   s.result().corners += std::min(w.size(), corner_list.size());
-  if (s.result().failed) return std::move(s.result());
+  auto finish = [&]() -> WorstCaseResult {
+    if (s.keep_examined_) s.pick_critical(options.critical_designs);
+    return std::move(s.result());
+  };
+  if (s.result().failed) return finish();
 
   // Corner descent from the worst corner of a selection.
   if (!enumerate && nf > 0) {
@@ -312,7 +343,7 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
       const auto worst = std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
       corner_descent(s, worst->first, worst->second, seen);
     }
-    if (s.result().failed) return std::move(s.result());
+    if (s.result().failed) return finish();
   }
 
   // Local searches from the most critical distinct starting points.
@@ -355,7 +386,7 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
                                     options.tolerance);
     }
   }
-  return std::move(s.result());
+  return finish();
 }
 
 }  // namespace solspace

@@ -62,6 +62,7 @@ struct BoxSummary {
   std::string start_detail;
   Phase start, explore, consolidate, certify, refine, statement;
   std::size_t sample_trims = 0;      // trims against bad samples
+  std::size_t rollbacks = 0;         // exploration iterations undone after an overshoot
   std::size_t violation_trims = 0;   // trims against violations the worst-case search found
   std::size_t searches = 0;          // worst-case searches
   PurityStatement purity;

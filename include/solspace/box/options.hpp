@@ -54,6 +54,9 @@ struct WorstCaseOptions {
   LocalOptimizer local_optimizer = LocalOptimizer::bobyqa;
   double tolerance = 1e-7;               // relative to the box width, for the local search
   std::uint64_t seed = 1;                // the random corners
+  // Also report this many of the most critical designs examined (the lowest
+  // margins, one per pattern of faces they lie on), for the refinement.
+  std::size_t critical_designs = 0;
 
   bool IsValid(std::string* why = nullptr) const;
 };
@@ -77,11 +80,25 @@ struct BoxOptions {
   double max_growth_rate = 0.5;
   // The rate adapts so that this fraction of the samples in the grown box is good.
   double target_good_fraction = 0.8;
+  // An exploration iteration whose good fraction falls below this share of
+  // the target is undone (the box before it is kept, the rate drops): too few
+  // good samples cannot trim the grown box reliably.
+  double overshoot_fraction = 0.5;
   // Exploration ends when the box has not grown by more than stall_growth (as
   // a relative geometric-mean edge) for stall_iterations iterations.
   std::size_t stall_iterations = 6;
   double stall_growth = 0.002;
   std::size_t max_iterations = 500;  // exploration and consolidation iterations together
+
+  // Consolidation trims when P(good fraction >= target_purity) on the
+  // samples since the last trim falls below this; above it, it samples on.
+  // 1 trims at every bad sample.
+  double trim_below_probability = 0.8;
+  // Certified mode: consolidation ends at the first batch without a bad
+  // sample, or after this many iterations: the worst-case search then decides
+  // the box, and a fresh sample gives the statement. 0: consolidate until the
+  // statement holds, as in probabilistic mode.
+  std::size_t certified_consolidation = 3;
 
   // The purity statement: P(good fraction >= target_purity) >= confidence.
   double target_purity = 0.99;
@@ -107,7 +124,7 @@ struct BoxOptions {
   // Certified mode: afterwards, push each face outward while the worst-case
   // search on the added slab finds no violation.
   bool refine = true;
-  double refine_share = 0.25;  // of the budget left after certification, at most
+  double refine_share = 0.5;  // of the budget left after certification (less the statement's sample), at most
   WorstCaseOptions worst_case;
 
   // Called after every iteration (for progress output); may be empty.

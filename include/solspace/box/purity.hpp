@@ -20,12 +20,28 @@ struct PurityStatement {
   double confidence = 0.95;  // C
   double probability = 0.0;  // P(a >= target)
   double lower_bound = 0.0;  // one-sided lower bound of a at the confidence
+  // The level P(a >= target) must reach: the confidence, or more when this is
+  // one of several boxes tested in turn (see required_probability()).
+  double required = 0.95;
+  std::size_t boxes_tested = 0;  // 0: a box on its own; k >= 1: the k-th box of a sequence
 
-  bool holds() const { return samples > 0 && probability >= confidence; }
+  bool holds() const { return samples > 0 && probability >= required; }
   double good_fraction() const { return samples ? static_cast<double>(good) / static_cast<double>(samples) : 0.0; }
 };
 
-PurityStatement purity_statement(std::size_t good, std::size_t samples, double target, double confidence);
+// The statement for a box on its own (boxes_tested = 0: required =
+// confidence) or for the k-th box an optimiser tests (required_probability()).
+PurityStatement purity_statement(std::size_t good, std::size_t samples, double target, double confidence,
+                                 std::size_t boxes_tested = 0);
+
+// An optimiser tests boxes in turn (trimming after each failed test) and
+// stops at the first that passes; testing every box at the confidence C
+// would accept a box below target more often than 1 - C. Spending the error
+// 1 - C over the sequence, the k-th box must reach
+//   P(a >= target) >= 1 - (1 - C) * 6 / (pi^2 k^2),
+// so that the chance of accepting any box whose good fraction is below the
+// target stays below 1 - C overall (the sum over k of 6 / (pi^2 k^2) is 1).
+double required_probability(double confidence, std::size_t boxes_tested);
 
 // The smallest N for which N good designs out of N meet the statement:
 // target^(N+1) <= 1 - confidence.

@@ -22,6 +22,13 @@
 
 namespace solspace {
 
+// One design the search examined.
+struct ExaminedDesign {
+  std::vector<double> design;
+  std::vector<double> margins;
+  double worst_margin = 0.0;
+};
+
 struct WorstCaseResult {
   std::vector<double> design;   // the worst design found (empty when nothing was examined)
   std::vector<double> margins;  // its normalised margins, one per requirement (-inf when its evaluation failed)
@@ -37,6 +44,9 @@ struct WorstCaseResult {
   bool all_corners = false;     // every corner of the box was evaluated
   std::size_t local_searches = 0;
   bool budget_exhausted = false;
+  // The most critical designs examined (options.critical_designs of them,
+  // lowest margin first, one per pattern of faces; the worst one included).
+  std::vector<ExaminedDesign> critical;
 
   bool found() const { return !design.empty(); }
 };
