@@ -34,6 +34,7 @@ struct BoxCliOptions {
   std::size_t space_samples = 2000;
   unsigned threads = 0;
   std::string table;
+  std::string trim = "best";
   std::string output;
   bool quiet = false;
 };
@@ -67,6 +68,9 @@ int run_box(const BoxCliOptions& o) {
   bo.samples_per_iteration = o.samples;
   bo.target_purity = o.target_purity;
   bo.confidence = o.confidence;
+  const auto trim = trim_method_from_string(o.trim);
+  if (!trim) throw InputError(fmt::format("--trim: unknown method '{}'; choose best, greedy, centre-first or classic", o.trim));
+  bo.trim = *trim;
   for (const auto& f : o.fix) {
     if (f.find('=') == std::string::npos) {
       const auto i = p.variable_index(f);
@@ -141,6 +145,7 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabi
   sub.add_option("--start-box", o->start_box, "start the exploration from this box (a box JSON file) instead of a design");
   sub.add_option("--space-samples", o->space_samples, "design-space samples for the retained solution space (0: skip)")
       ->default_str("2000");
+  sub.add_option("--trim", o->trim, "trimming against bad samples: best|greedy|centre-first|classic")->default_str("best");
   sub.add_option("--threads", o->threads, "worker threads (default: all hardware threads)");
   sub.add_option("--table", o->table, "component-requirements CSV (default: BOX-requirements.csv beside the box file)");
   sub.add_flag("-q,--quiet", o->quiet, "no progress line");

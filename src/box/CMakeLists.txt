@@ -4,4 +4,4 @@ solspace_module(box
   SOURCES options.cpp purity.cpp growth.cpp trim.cpp archive.cpp local_search.cpp worst_case.cpp start.cpp
           optimizer.cpp rebalance.cpp summary.cpp retained.cpp verify.cpp report.cpp
   DEPS solspace::core solspace::models solspace::sampling nlohmann_json::nlohmann_json
-  PRIVATE_DEPS NLopt::nlopt)
+  PRIVATE_DEPS NLopt::nlopt Boost::headers)

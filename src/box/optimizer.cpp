@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <boost/math/special_functions/erf.hpp>
 #include <fmt/format.h>
 
 #include "solspace/box/growth.hpp"
@@ -97,14 +98,21 @@ class Run {
   void split(std::size_t first, std::size_t last, std::vector<std::size_t>& good, std::vector<std::size_t>& bad) const {
     for (std::size_t i = first; i < last; ++i) (archive_.good(i) ? good : bad).push_back(i);
   }
-  // The bad designs a trim of `box` must exclude: every known one inside it,
-  // or only those of the current samples.
-  std::vector<std::size_t> bad_to_exclude(const Box& box, std::size_t first_current) const {
+  // The bad designs a trim of `box` must exclude: every known one inside it
+  // (archive rows before `end`), or only those from `first_current` on.
+  std::vector<std::size_t> bad_to_exclude(const Box& box, std::size_t first_current,
+                                          std::size_t end = std::numeric_limits<std::size_t>::max()) const {
     std::vector<std::size_t> bad;
     for (auto i : archive_.inside(box, o_.remember_bad_samples ? 0 : first_current))
-      if (!archive_.good(i)) bad.push_back(i);
+      if (i < end && !archive_.good(i)) bad.push_back(i);
     return bad;
   }
+  PurityStatement pool_purity(std::size_t boxes_tested) const {
+    std::size_t good = 0;
+    for (auto i : pool_) good += archive_.good(i) ? 1 : 0;
+    return purity_statement(good, pool_.size(), o_.target_purity, o_.confidence, boxes_tested);
+  }
+  bool hopeless(const PurityStatement& st) const;
   WorstCaseOptions search_options() {
     WorstCaseOptions w = o_.worst_case;
     w.seed = derive_seed(o_.seed, kSearchStream + searches_);
@@ -143,10 +151,9 @@ class Run {
   std::size_t n_ = 0;
   std::size_t budget_ = 0;
   Box box_;
-  // The purity pool: archive rows [pool_first_, pool_last_) drawn uniformly in
-  // box_ after its last change (empty when the box changed since).
-  std::size_t pool_first_ = 0;
-  std::size_t pool_last_ = 0;
+  // The purity pool: archive rows drawn uniformly in box_ that did not shape
+  // it (empty when the box changed since).
+  std::vector<std::size_t> pool_;
   // The boxes whose purity was tested in turn, counting the current one: in
   // consolidation, and (certified mode, separately) after certification.
   std::size_t boxes_tested_ = 1;
@@ -232,47 +239,91 @@ void Run::explore() {
   s_.explore = {iterations, used() - e0, seconds_since(t)};
 }
 
+// Whether proving the statement on the current box would take more samples
+// than it is worth: the normal approximation of the posterior, with the
+// posterior mean bad fraction b, needs about z^2 b (1 - b) / (1 - target -
+// b)^2 samples; beyond the pool plus `proof_effort` x the all-good sample
+// size, a trim (which removes the bad samples' regions and makes the box
+// purer) is cheaper than more evidence.
+bool Run::hopeless(const PurityStatement& st) const {
+  const double n = static_cast<double>(st.samples);
+  const double b = (static_cast<double>(st.samples - st.good) + 1.0) / (n + 2.0);
+  const double gap = (1.0 - o_.target_purity) - b;
+  if (!(gap > 0.0)) return true;
+  const double z = std::sqrt(2.0) * boost::math::erf_inv(2.0 * st.required - 1.0);
+  const double needed = z * z * b * (1.0 - b) / (gap * gap);
+  return needed - n > o_.proof_effort * static_cast<double>(samples_for_statement(o_.target_purity, st.required));
+}
+
 void Run::consolidate() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
   std::size_t iterations = 0;
-  pool_first_ = pool_last_ = archive_.size();
-  while (left() > 0 && r_.history.size() < o_.max_iterations) {
+  pool_.clear();
+  // Two stages alternate. Purging trims at every bad sample and tests
+  // nothing, so it spends none of the error 1 - C; after a batch's worth of
+  // consecutive good samples the box looks clean, and testing starts on
+  // fresh samples. A test that turns hopeless trims and purges again.
+  const std::size_t purge_run = n_;
+  bool testing = false, accepted = false;
+  std::size_t clean_run = 0;
+  auto trim_at = [&](std::size_t i, const std::vector<std::size_t>& shaping) {
+    std::vector<std::size_t> good, bad;
+    for (auto k : shaping) (archive_.good(k) ? good : bad).push_back(k);
+    if (o_.remember_bad_samples) bad = bad_to_exclude(box_, 0, i + 1);
+    const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad), settings_);
+    if (trimmed.cuts) ++s_.sample_trims;
+    box_ = trimmed.box;
+  };
+  std::vector<std::size_t> purge;  // the samples read while purging the current box
+  while (!accepted && left() > 0 && r_.history.size() < o_.max_iterations) {
     const std::size_t n = std::min(n_, left());
     const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kConsolidateStream + iterations));
     const std::size_t first = evaluate_into(p_, ev_, x, archive_);
     ++iterations;
-    pool_last_ = archive_.size();
-    const std::size_t batch_good = count_good(first, pool_last_);
-    record(BoxPhase::consolidate, n, batch_good, 0.0);
-    const std::size_t pool_good = count_good(pool_first_, pool_last_);
-    const std::size_t pool_n = pool_last_ - pool_first_;
-    const PurityStatement st = purity_statement(pool_good, pool_n, o_.target_purity, o_.confidence, boxes_tested_);
-    if (st.holds()) break;
-    // In certified mode the worst-case search decides the box and a fresh
-    // sample gives the statement; one clean batch is enough to hand over.
-    if (o_.mode == BoxMode::certified && o_.certified_consolidation && batch_good == n) break;
-    if (o_.mode == BoxMode::certified && o_.certified_consolidation && iterations >= o_.certified_consolidation) break;
-    // Trim when the pool says the box is more likely below the target than
-    // above it; otherwise sample on (a trim would restart the statement with
-    // a stricter level, and cut away volume that may well be good).
-    // A pool four times the size an all-good statement would need is enough
-    // evidence either way: a box that has not passed by then is trimmed.
-    const bool likely_below = st.probability < o_.trim_below_probability;
-    const bool pool_full = pool_n >= 4 * samples_for_statement(o_.target_purity, st.required);
-    if (pool_good < pool_n && (likely_below || pool_full)) {
-      // Bad samples: trim. The samples that shaped the box cannot vouch for
-      // it, so the statement starts again from fresh samples.
-      std::vector<std::size_t> good, bad;
-      split(pool_first_, pool_last_, good, bad);
-      const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad_to_exclude(box_, pool_first_)), settings_);
-      if (trimmed.cuts) ++s_.sample_trims;
-      box_ = trimmed.box;
-      r_.history.back().volume_fraction = volume_fraction(box_);
-      pool_first_ = pool_last_ = archive_.size();
-      ++boxes_tested_;
+    const std::size_t batch_good = count_good(first, archive_.size());
+    // The batch is read in sample order. A trim uses only the samples read so
+    // far; the later ones did not shape the new box, so those inside it are
+    // fresh, uniform samples of it.
+    for (std::size_t i = first; i < archive_.size() && !accepted; ++i) {
+      if (!box_.contains(archive_.design(i))) continue;
+      if (!testing) {
+        purge.push_back(i);
+        if (archive_.good(i)) {
+          if (++clean_run >= purge_run && o_.mode == BoxMode::probabilistic) {
+            testing = true;
+            pool_.clear();
+          }
+        } else {
+          trim_at(i, purge);
+          purge.clear();
+          clean_run = 0;
+        }
+        continue;
+      }
+      pool_.push_back(i);
+      const PurityStatement st = pool_purity(boxes_tested_);
+      if (st.holds()) {
+        accepted = true;
+      } else if (!archive_.good(i) && hopeless(st)) {
+        trim_at(i, pool_);
+        // Every box tested spends part of the error 1 - C, also one given up
+        // early: its test ran (and failed) on the way.
+        ++boxes_tested_;
+        pool_.clear();
+        purge.clear();
+        testing = false;
+        clean_run = 0;
+      }
     }
+    record(BoxPhase::consolidate, n, batch_good, 0.0);
+    // In certified mode the worst-case search decides the box and a fresh
+    // sample gives the statement; a clean batch is enough to hand over.
+    if (o_.mode == BoxMode::certified && o_.certified_consolidation &&
+        (batch_good == n || iterations >= o_.certified_consolidation))
+      break;
   }
+  if (!testing) pool_.clear();
   s_.consolidate = {iterations, used() - e0, seconds_since(t)};
 }
 
@@ -309,7 +360,7 @@ bool Run::certify(BoxPhase phase) {
     // failed design, no usable slope) by moving the point's faces in by about
     // 1 % of their width.
     std::optional<ViolationTrim> trimmed;
-    if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size()) {
+    if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size() && left() >= d_) {
       auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
       trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_);
       add_critical(wc.design, wc.margins, wc.worst_margin, std::move(slope));
@@ -333,7 +384,7 @@ bool Run::certify(BoxPhase phase) {
     box_ = trimmed->box;
     r_.history.back().volume_fraction = volume_fraction(box_);
     ++s_.violation_trims;
-    pool_first_ = pool_last_ = archive_.size();  // the box changed: the pool no longer applies
+    pool_.clear();  // the box changed: the pool no longer applies
   }
   BoxSummary::Phase& stats = phase == BoxPhase::refine ? s_.refine : s_.certify;
   stats.iterations += iterations;
@@ -404,7 +455,7 @@ void Run::refine() {
     // model); the certified result is kept only when it is larger.
     const bool ok = certify(BoxPhase::refine);
     if (ok && weighted_log_size(box_, settings_) > weighted_log_size(saved, settings_) + 1e-9) {
-      pool_first_ = pool_last_ = archive_.size();  // a new box: the pool no longer applies
+      pool_.clear();  // a new box: the pool no longer applies
       trust = std::min(2.0 * trust, 0.45);
     } else {
       box_ = saved;
@@ -417,11 +468,7 @@ void Run::refine() {
   s_.refine.seconds = refine_s0 + seconds_since(t);
 }
 
-void Run::pool_statement() {
-  const std::size_t n = pool_last_ - pool_first_;
-  r_.purity = purity_statement(count_good(pool_first_, pool_last_), n, o_.target_purity, o_.confidence,
-                               o_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_);
-}
+void Run::pool_statement() { r_.purity = pool_purity(o_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_); }
 
 bool Run::fresh_statement() {
   const auto t = Clock::now();
@@ -431,8 +478,8 @@ bool Run::fresh_statement() {
       std::max(samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_)), n_), left());
   if (n > 0) {
     const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + s_.statement.iterations));
-    pool_first_ = evaluate_into(p_, ev_, x, archive_);
-    pool_last_ = archive_.size();
+    pool_.clear();
+    for (std::size_t i = evaluate_into(p_, ev_, x, archive_); i < archive_.size(); ++i) pool_.push_back(i);
   }
   ++s_.statement.iterations;
   s_.statement.evaluations += used() - e0;
@@ -447,7 +494,7 @@ BoxResult Run::run(const std::optional<Box>& start_box) {
     consolidate();
     if (o_.mode == BoxMode::probabilistic) {
       pool_statement();
-      r_.worst_case = worst_known_design(archive_, box_, pool_first_);
+      r_.worst_case = worst_known_design(archive_, pool_);
       r_.converged = r_.purity.holds();
       if (!r_.converged) r_.message = "the evaluation budget was spent before the purity statement held";
     } else {

@@ -14,7 +14,10 @@ struct Named {
 };
 
 constexpr Named<BoxMode> kModes[] = {{BoxMode::certified, "certified"}, {BoxMode::probabilistic, "probabilistic"}};
-constexpr Named<TrimMethod> kTrims[] = {{TrimMethod::greedy, "greedy"}, {TrimMethod::classic, "classic"}};
+constexpr Named<TrimMethod> kTrims[] = {{TrimMethod::best, "best"},
+                                        {TrimMethod::greedy, "greedy"},
+                                        {TrimMethod::centre_first, "centre-first"},
+                                        {TrimMethod::classic, "classic"}};
 constexpr Named<LocalOptimizer> kLocal[] = {{LocalOptimizer::bobyqa, "bobyqa"},
                                             {LocalOptimizer::cobyla, "cobyla"},
                                             {LocalOptimizer::nelder_mead, "nelder-mead"},
@@ -78,8 +81,7 @@ bool BoxOptions::IsValid(std::string* why) const {
   if (!in_open_unit(target_purity))
     return fail(why, fmt::format("target purity must lie strictly between 0 and 1, not {}", target_purity));
   if (!in_open_unit(confidence)) return fail(why, fmt::format("confidence must lie strictly between 0 and 1, not {}", confidence));
-  if (!(trim_below_probability > 0.0 && trim_below_probability <= 1.0))
-    return fail(why, "trim_below_probability must lie in (0, 1]");
+  if (!(proof_effort >= 0.0)) return fail(why, "proof_effort must not be negative");
   for (const auto& [name, v] : fixed)
     if (!std::isfinite(v)) return fail(why, fmt::format("fixed value of '{}' must be finite", name));
   for (const auto& [name, v] : min_widths)

@@ -113,73 +113,132 @@ double weighted_log_size(const Box& box, const TrimSettings& s) {
   return v;
 }
 
+namespace {
+
+// Each bad design in the given order, by its own cheapest cut (the 2013
+// algorithm's trim).
+void trim_in_order(const Matrix& bad, const std::vector<Eigen::Index>& order, GoodIndex& index, const TrimSettings& s,
+                   TrimResult& result) {
+  for (Eigen::Index r : order) {
+    const auto x = row_span(bad, r);
+    if (!in_interior(result.box, x)) continue;
+    const Cut c = best_cut(result.box, x, index, s);
+    if (!c.valid()) {
+      ++result.bad_remaining;
+      continue;
+    }
+    apply(result.box, c);
+    ++result.cuts;
+    if (c.lost) index.restrict_to(result.box);
+  }
+}
+
+// Repeatedly the cut that loses the fewest good designs per bad design it
+// excludes, (lost + 1/2) / excluded, over all pending bad designs; ties go to
+// the cut that keeps more volume. A cut that excludes several bad designs at
+// once is worth more than the cheapest cut for any one of them.
+void trim_greedy(const Matrix& bad, std::vector<Eigen::Index> pending, GoodIndex& index, const TrimSettings& s,
+                 TrimResult& result) {
+  const std::size_t d = result.box.dims();
+  std::vector<std::vector<double>> coords(d);
+  while (!pending.empty()) {
+    for (std::size_t j = 0; j < d; ++j) {
+      coords[j].clear();
+      for (Eigen::Index r : pending) coords[j].push_back(bad(r, static_cast<Eigen::Index>(j)));
+      std::sort(coords[j].begin(), coords[j].end());
+    }
+    Cut best;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (Eigen::Index r : pending) {
+      const auto x = row_span(bad, r);
+      for (std::size_t i = 0; i < d; ++i) {
+        const double w = result.box.width(i);
+        if (s.is_frozen(i) || !(w > 0.0)) continue;
+        const auto& c = coords[i];
+        for (bool upper : {true, false}) {
+          const double keep = upper ? x[i] - result.box.lower(i) : result.box.upper(i) - x[i];
+          if (keep < s.min_width(i)) continue;
+          const std::size_t lost = upper ? index.above(i, x[i]) : index.below(i, x[i]);
+          const auto excluded = static_cast<double>(upper ? c.end() - std::lower_bound(c.begin(), c.end(), x[i])
+                                                          : std::upper_bound(c.begin(), c.end(), x[i]) - c.begin());
+          const double score = (static_cast<double>(lost) + 0.5) / excluded;
+          const double size = s.weight(i) * std::log(keep / w);
+          if (score < best_score || (score == best_score && size > best.size_change)) {
+            best_score = score;
+            best = Cut{i, upper, x[i], lost, size};
+          }
+        }
+      }
+    }
+    if (!best.valid()) break;  // what is left, no allowed cut can exclude
+    apply(result.box, best);
+    ++result.cuts;
+    if (best.lost) index.restrict_to(result.box);
+    std::erase_if(pending, [&](Eigen::Index r) { return !in_interior(result.box, row_span(bad, r)); });
+  }
+}
+
+TrimResult trim_with(TrimMethod method, const Box& box, const Matrix& good, const Matrix& bad, const TrimSettings& s) {
+  TrimResult result;
+  result.box = box;
+  GoodIndex index(good, box);
+  const std::size_t good_before = index.size();
+  std::vector<Eigen::Index> pending;  // bad designs in the interior
+  for (Eigen::Index r = 0; r < bad.rows(); ++r)
+    if (in_interior(box, row_span(bad, r))) pending.push_back(r);
+  switch (method) {
+    case TrimMethod::classic:
+      trim_in_order(bad, pending, index, s, result);
+      break;
+    case TrimMethod::centre_first: {
+      // The bad designs nearest the centre force the costliest cuts; deciding
+      // them first often excludes the others on the way.
+      const auto c = box.center();
+      std::vector<double> dist(static_cast<std::size_t>(bad.rows()), 0.0);
+      for (Eigen::Index r : pending)
+        for (std::size_t j = 0; j < box.dims(); ++j)
+          if (box.width(j) > 0.0) {
+            const double z = (bad(r, static_cast<Eigen::Index>(j)) - c[j]) / box.width(j);
+            dist[static_cast<std::size_t>(r)] += z * z;
+          }
+      std::stable_sort(pending.begin(), pending.end(),
+                       [&](Eigen::Index a, Eigen::Index b) { return dist[static_cast<std::size_t>(a)] < dist[static_cast<std::size_t>(b)]; });
+      trim_in_order(bad, pending, index, s, result);
+      break;
+    }
+    case TrimMethod::greedy:
+    case TrimMethod::best:
+      trim_greedy(bad, pending, index, s, result);
+      break;
+  }
+  std::size_t remaining = 0;
+  for (Eigen::Index r = 0; r < bad.rows(); ++r) remaining += in_interior(result.box, row_span(bad, r)) ? 1 : 0;
+  result.bad_remaining = remaining;
+  result.bad_excluded = pending.size() - remaining;
+  result.good_kept = index.size();
+  result.good_lost = good_before - index.size();
+  return result;
+}
+
+}  // namespace
+
 TrimResult trim_box(const Box& box, const Matrix& good, const Matrix& bad, const TrimSettings& s) {
   if (good.rows() > 0 && static_cast<std::size_t>(good.cols()) != box.dims())
     throw std::invalid_argument("trim_box: good designs have the wrong number of variables");
   if (bad.rows() > 0 && static_cast<std::size_t>(bad.cols()) != box.dims())
     throw std::invalid_argument("trim_box: bad designs have the wrong number of variables");
-  TrimResult result;
-  result.box = box;
-  GoodIndex index(good, box);
-  const std::size_t good_before = index.size();
-
-  std::vector<Eigen::Index> pending;  // bad designs still in the interior
-  for (Eigen::Index r = 0; r < bad.rows(); ++r)
-    if (in_interior(box, row_span(bad, r))) pending.push_back(r);
-  const std::size_t bad_inside = pending.size();
-
-  auto drop_excluded = [&] {
-    std::erase_if(pending, [&](Eigen::Index r) { return !in_interior(result.box, row_span(bad, r)); });
-  };
-
-  if (s.method == TrimMethod::classic) {
-    for (Eigen::Index r : std::vector<Eigen::Index>(pending)) {
-      const auto x = row_span(bad, r);
-      if (!in_interior(result.box, x)) continue;
-      const Cut c = best_cut(result.box, x, index, s);
-      if (!c.valid()) {
-        ++result.bad_remaining;
-        continue;
-      }
-      apply(result.box, c);
-      ++result.cuts;
-      if (c.lost) index.restrict_to(result.box);
-    }
-  } else {
-    // Greedy: the cheapest cut over all pending designs first. A design's
-    // best cut only changes when good designs are lost or when the cut moved a
-    // face of the same variable, so otherwise only that variable is re-examined.
-    std::vector<Cut> best_of(static_cast<std::size_t>(bad.rows()));
-    for (Eigen::Index r : pending) best_of[static_cast<std::size_t>(r)] = best_cut(result.box, row_span(bad, r), index, s);
-    while (!pending.empty()) {
-      const auto stuck = std::erase_if(pending, [&](Eigen::Index r) { return !best_of[static_cast<std::size_t>(r)].valid(); });
-      result.bad_remaining += stuck;
-      if (pending.empty()) break;
-      Cut best;
-      for (Eigen::Index r : pending)
-        if (best_of[static_cast<std::size_t>(r)].better_than(best)) best = best_of[static_cast<std::size_t>(r)];
-      apply(result.box, best);
-      ++result.cuts;
-      const bool lost = best.lost > 0;
-      if (lost) index.restrict_to(result.box);
-      drop_excluded();
-      for (Eigen::Index r : pending) {
-        Cut& c = best_of[static_cast<std::size_t>(r)];
-        const auto x = row_span(bad, r);
-        if (lost || c.dim == best.dim) {
-          c = best_cut(result.box, x, index, s);
-        } else {
-          const Cut in_dim = best_cut(result.box, x, index, s, best.dim);
-          if (in_dim.better_than(c)) c = in_dim;
-        }
-      }
-    }
+  if (s.method != TrimMethod::best) return trim_with(s.method, box, good, bad, s);
+  // The best of three: none of them wins on every sample set.
+  TrimResult best = trim_with(TrimMethod::greedy, box, good, bad, s);
+  for (TrimMethod m : {TrimMethod::centre_first, TrimMethod::classic}) {
+    TrimResult r = trim_with(m, box, good, bad, s);
+    const bool better = r.bad_remaining < best.bad_remaining ||
+                        (r.bad_remaining == best.bad_remaining &&
+                         (r.good_kept > best.good_kept ||
+                          (r.good_kept == best.good_kept && weighted_log_size(r.box, s) > weighted_log_size(best.box, s))));
+    if (better) best = std::move(r);
   }
-  drop_excluded();
-  result.good_kept = index.size();
-  result.good_lost = good_before - index.size();
-  result.bad_excluded = bad_inside - result.bad_remaining;
-  return result;
+  return best;
 }
 
 std::optional<ViolationTrim> trim_against_violation(const Box& box, std::span<const double> x, double margin,

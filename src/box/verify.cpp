@@ -69,7 +69,7 @@ Verification verify_box(const Problem& problem, Evaluator& evaluator, const Box&
     w.seed = derive_seed(o.seed, 2);
     v.worst_case = find_worst_case(problem, evaluator, box, w, &archive, nullptr);
   } else {
-    v.worst_case = worst_known_design(archive, box);
+    v.worst_case = worst_known_design(archive, archive.inside(box));
   }
   v.violates = v.bad > 0 || v.failed > 0 || v.worst_case.violates;
   if (o.space_samples > 0)

@@ -244,9 +244,9 @@ std::vector<double> margin_slope(const Problem& problem, Evaluator& evaluator, c
   return slope;
 }
 
-WorstCaseResult worst_known_design(const DesignArchive& archive, const Box& box, std::size_t first) {
+WorstCaseResult worst_known_design(const DesignArchive& archive, const std::vector<std::size_t>& indices) {
   WorstCaseResult r;
-  for (auto i : archive.inside(box, first)) {
+  for (auto i : indices) {
     if (r.found() && !(archive.worst_margin(i) < r.worst_margin)) continue;
     const auto x = archive.design(i), m = archive.margins(i);
     r.design.assign(x.begin(), x.end());

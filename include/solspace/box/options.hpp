@@ -25,8 +25,10 @@ std::optional<BoxMode> box_mode_from_string(std::string_view name);
 std::vector<std::string> box_mode_names();
 
 enum class TrimMethod {
-  greedy,   // "greedy": repeatedly the cheapest cut among all bad samples (fewest good lost, then most volume kept)
-  classic,  // "classic": each bad sample in turn, its own cheapest cut (Zimmermann & von Hoessle 2013)
+  best,          // "best": the best result of greedy, centre-first and classic (most good kept, then most volume)
+  greedy,        // "greedy": repeatedly the cut losing the fewest good samples per bad sample it excludes
+  centre_first,  // "centre-first": each bad sample in turn, nearest the box centre first, by its cheapest cut
+  classic,       // "classic": each bad sample in turn, in sample order, by its cheapest cut (Zimmermann & von Hoessle 2013)
 };
 std::string_view to_string(TrimMethod m);
 std::optional<TrimMethod> trim_method_from_string(std::string_view name);
@@ -90,10 +92,10 @@ struct BoxOptions {
   double stall_growth = 0.002;
   std::size_t max_iterations = 500;  // exploration and consolidation iterations together
 
-  // Consolidation trims when P(good fraction >= target_purity) on the
-  // samples since the last trim falls below this; above it, it samples on.
-  // 1 trims at every bad sample.
-  double trim_below_probability = 0.8;
+  // Consolidation samples on while the statement looks provable within this
+  // many times the all-good sample size more samples (estimated from the bad
+  // fraction so far); otherwise it trims. 0 trims at every bad sample.
+  double proof_effort = 2.0;
   // Certified mode: consolidation ends at the first batch without a bad
   // sample, or after this many iterations: the worst-case search then decides
   // the box, and a fresh sample gives the statement. 0: consolidate until the
@@ -111,7 +113,7 @@ struct BoxOptions {
   std::map<std::string, double> min_widths;
   std::map<std::string, double> weights;
 
-  TrimMethod trim = TrimMethod::greedy;
+  TrimMethod trim = TrimMethod::best;
   // Known bad samples stay excluded in later iterations (otherwise only the
   // current iteration's samples shape the box, as in the 2013 algorithm).
   bool remember_bad_samples = true;

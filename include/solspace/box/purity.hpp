@@ -41,6 +41,8 @@ PurityStatement purity_statement(std::size_t good, std::size_t samples, double t
 //   P(a >= target) >= 1 - (1 - C) * 6 / (pi^2 k^2),
 // so that the chance of accepting any box whose good fraction is below the
 // target stays below 1 - C overall (the sum over k of 6 / (pi^2 k^2) is 1).
+// Every box tested counts, also one given up before its sample reached the
+// all-good size of its level: its sequential test ran and failed on the way.
 double required_probability(double confidence, std::size_t boxes_tested);
 
 // The smallest N for which N good designs out of N meet the statement:

@@ -23,7 +23,7 @@ namespace solspace {
 
 // Per-variable settings shared by the trims.
 struct TrimSettings {
-  TrimMethod method = TrimMethod::greedy;
+  TrimMethod method = TrimMethod::best;
   std::vector<double> weights;     // size measure weights (empty: all 1)
   std::vector<double> min_widths;  // no cut makes a width smaller (empty: 0)
   std::vector<bool> frozen;        // variables whose interval must not change (empty: none)

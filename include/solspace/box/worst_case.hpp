@@ -68,7 +68,7 @@ std::vector<double> margin_slope(const Problem& problem, Evaluator& evaluator, c
                                  std::span<const double> point, std::span<const double> margins,
                                  std::size_t requirement, DesignArchive* record = nullptr, double step = 1e-3);
 
-// The worst design among the archive's designs inside `box` (searched = false).
-WorstCaseResult worst_known_design(const DesignArchive& archive, const Box& box, std::size_t first = 0);
+// The worst design among the archive rows `indices` (searched = false).
+WorstCaseResult worst_known_design(const DesignArchive& archive, const std::vector<std::size_t>& indices);
 
 }  // namespace solspace
