@@ -15,6 +15,7 @@
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/files.hpp"
+#include "solspace/core/json.hpp"
 
 namespace solspace::cli {
 namespace {
@@ -107,7 +108,7 @@ int run_box(const BoxCliOptions& o) {
     retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), o.space_samples, derive_seed(o.seed, 77));
 
   const std::string table = o.table.empty() ? default_table_path(o.output) : o.table;
-  write_file_atomically(o.output, box_json(p, r, bo, retained ? &*retained : nullptr).dump(2) + "\n");
+  write_json_file(o.output, box_json(p, r, bo, retained ? &*retained : nullptr));
   write_file_atomically(table, component_requirements_csv(p, r.box));
 
   fmt::print("{}\n", r.summary.FullReport());

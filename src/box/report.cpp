@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "solspace/core/csv.hpp"
+#include "solspace/core/json.hpp"
 
 namespace solspace {
 namespace {
@@ -12,10 +13,9 @@ using json = nlohmann::ordered_json;
 // JSON has no infinity or NaN: such numbers are written as null.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// {var: value}; {} when nothing was found.
 json design_object(const Problem& p, const std::vector<double>& x) {
-  json j = json::object();
-  for (std::size_t i = 0; i < p.variables.size() && i < x.size(); ++i) j[p.variables[i].name] = x[i];
-  return j;
+  return x.size() == p.variables.size() ? design_values_json(p, x) : json::object();
 }
 
 }  // namespace
@@ -66,9 +66,7 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
   j["converged"] = r.converged;
   j["message"] = r.message;
   j["seed"] = r.seed;
-  j["variables"] = json::object();
-  for (std::size_t i = 0; i < p.variables.size(); ++i)
-    j["variables"][p.variables[i].name] = json{{"lower", r.box.lower(i)}, {"upper", r.box.upper(i)}, {"unit", p.variables[i].unit}};
+  j["variables"] = box_variables_json(p, r.box);
   j["volume_fraction"] = r.volume_fraction;
   j["purity"] = purity_json(r.purity);
   j["worst_case"] = worst_case_json(p, r.worst_case);
@@ -107,9 +105,7 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
 json verification_json(const Problem& p, const Verification& v) {
   json j;
   j["problem"] = p.name;
-  j["variables"] = json::object();
-  for (std::size_t i = 0; i < p.variables.size(); ++i)
-    j["variables"][p.variables[i].name] = json{{"lower", v.box.lower(i)}, {"upper", v.box.upper(i)}, {"unit", p.variables[i].unit}};
+  j["variables"] = box_variables_json(p, v.box);
   j["samples"] = v.samples;
   j["good"] = v.good;
   j["bad"] = v.bad;
