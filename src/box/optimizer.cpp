@@ -1,0 +1,593 @@
+#include "solspace/box/optimizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <boost/math/special_functions/erf.hpp>
+#include <fmt/format.h>
+
+#include "solspace/box/growth.hpp"
+#include "solspace/box/rebalance.hpp"
+#include "solspace/box/trim.hpp"
+#include "solspace/core/error.hpp"
+#include "solspace/sampling/sampling.hpp"
+
+namespace solspace {
+
+std::string_view to_string(BoxPhase p) {
+  switch (p) {
+    case BoxPhase::explore: return "explore";
+    case BoxPhase::consolidate: return "consolidate";
+    case BoxPhase::certify: return "certify";
+    case BoxPhase::refine: return "refine";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Seed streams, so that every random step draws from its own sequence.
+constexpr std::uint64_t kStartStream = 1;
+constexpr std::uint64_t kExploreStream = 1000;
+constexpr std::uint64_t kConsolidateStream = 1'000'000;
+constexpr std::uint64_t kStatementStream = 2'000'000;
+constexpr std::uint64_t kSearchStream = 3'000'000;
+
+// One run of the optimiser: the state shared by its phases.
+class Run {
+ public:
+  Run(const Problem& p, Evaluator& ev, const BoxOptions& o)
+      : p_(p), ev_(ev), o_(o), d_(p.dims()), archive_(p.dims(), p.requirements.size()), ev0_(ev.evaluations()) {
+    space_ = p.design_space();
+    settings_.method = o.trim;
+    settings_.weights.assign(d_, 1.0);
+    settings_.min_widths.assign(d_, 0.0);
+    settings_.frozen.assign(d_, false);
+    for (const auto& [name, v] : o.fixed) {
+      const std::size_t i = *p.variable_index(name);
+      space_.set(i, v, v);
+      settings_.frozen[i] = true;
+    }
+    for (const auto& [name, w] : o.min_widths) settings_.min_widths[*p.variable_index(name)] = w;
+    for (const auto& [name, w] : o.weights) settings_.weights[*p.variable_index(name)] = w;
+    n_ = o.samples_for(d_);
+    budget_ = o.budget_for(d_);
+    r_.mode = o.mode;
+    r_.seed = o.seed;
+  }
+
+  BoxResult run(const std::optional<Box>& start_box);
+
+ private:
+  std::size_t used() const { return ev_.evaluations() - ev0_; }
+  std::size_t left() const { return budget_ > used() ? budget_ - used() : 0; }
+  double volume_fraction(const Box& b) const { return b.volume_fraction(p_.design_space()); }
+  // The geometric-mean edge relative to the design space, over the weighted free variables.
+  double mean_log_edge(const Box& b) const {
+    double s = 0.0, w = 0.0;
+    for (std::size_t i = 0; i < d_; ++i) {
+      if (settings_.is_frozen(i) || settings_.weight(i) == 0.0) continue;
+      const double range = p_.variables[i].upper - p_.variables[i].lower;
+      s += settings_.weight(i) * std::log(std::max(b.width(i), 1e-300) / (range > 0.0 ? range : 1.0));
+      w += settings_.weight(i);
+    }
+    return w > 0.0 ? s / w : 0.0;
+  }
+  void record(BoxPhase phase, std::size_t samples, std::size_t good, double growth) {
+    BoxIteration it;
+    it.iteration = r_.history.size() + 1;
+    it.phase = phase;
+    it.volume_fraction = volume_fraction(box_);
+    it.good_fraction = samples ? static_cast<double>(good) / static_cast<double>(samples) : 0.0;
+    it.growth_rate = growth;
+    it.samples = samples;
+    it.evaluations = used();
+    r_.history.push_back(it);
+    if (o_.on_iteration) o_.on_iteration(it);
+  }
+  std::size_t count_good(std::size_t first, std::size_t last) const {
+    std::size_t m = 0;
+    for (std::size_t i = first; i < last; ++i) m += archive_.good(i) ? 1 : 0;
+    return m;
+  }
+  // Rows [first, last) of the archive, split by class (failed counts as bad).
+  void split(std::size_t first, std::size_t last, std::vector<std::size_t>& good, std::vector<std::size_t>& bad) const {
+    for (std::size_t i = first; i < last; ++i) (archive_.good(i) ? good : bad).push_back(i);
+  }
+  // The bad designs a trim of `box` must exclude: every known one inside it
+  // (archive rows before `end`), or only those from `first_current` on.
+  std::vector<std::size_t> bad_to_exclude(const Box& box, std::size_t first_current,
+                                          std::size_t end = std::numeric_limits<std::size_t>::max()) const {
+    std::vector<std::size_t> bad;
+    for (auto i : archive_.inside(box, o_.remember_bad_samples ? 0 : first_current))
+      if (i < end && !archive_.good(i)) bad.push_back(i);
+    return bad;
+  }
+  PurityStatement pool_purity(std::size_t boxes_tested) const {
+    std::size_t good = 0;
+    for (auto i : pool_) good += archive_.good(i) ? 1 : 0;
+    return purity_statement(good, pool_.size(), o_.target_purity, o_.confidence, boxes_tested);
+  }
+  bool hopeless(const PurityStatement& st) const;
+  WorstCaseOptions search_options() {
+    WorstCaseOptions w = o_.worst_case;
+    w.seed = derive_seed(o_.seed, kSearchStream + searches_);
+    if (o_.refine) w.critical_designs = std::min<std::size_t>(d_, 8);
+    ++searches_;
+    return w;
+  }
+
+  bool start(const std::optional<Box>& start_box);
+  void explore();
+  void consolidate();
+  bool certify(BoxPhase phase);
+  void refine();
+  bool fresh_statement();
+  // A critical point for the refinement: where it lies on the box's faces,
+  // its worst margin and that margin's slope (d evaluations unless given).
+  void add_critical(const std::vector<double>& x, const std::vector<double>& margins, double worst,
+                    std::vector<double> slope = {}) {
+    if (margins.empty()) return;
+    const auto req = static_cast<std::size_t>(std::min_element(margins.begin(), margins.end()) - margins.begin());
+    if (slope.empty()) slope = margin_slope(p_, ev_, box_, x, margins, req, &archive_);
+    critical_.push_back({x, face_sides(box_, x), worst, std::move(slope)});
+  }
+  bool precheck(Box& candidate);
+  void pool_statement();
+  BoxResult finish();
+
+  const Problem& p_;
+  Evaluator& ev_;
+  const BoxOptions& o_;
+  std::size_t d_;
+  DesignArchive archive_;
+  std::size_t ev0_;
+  Box space_;  // the design space with fixed variables collapsed
+  TrimSettings settings_;
+  std::size_t n_ = 0;
+  std::size_t budget_ = 0;
+  Box box_;
+  // The purity pool: archive rows drawn uniformly in box_ that did not shape
+  // it (empty when the box changed since).
+  std::vector<std::size_t> pool_;
+  // The boxes whose purity was tested in turn, counting the current one: in
+  // consolidation, and (certified mode, separately) after certification.
+  std::size_t boxes_tested_ = 1;
+  std::size_t certified_tested_ = 0;
+  std::size_t searches_ = 0;
+  // Points the worst-case searches found, with their margins' slopes: the
+  // linear model the refinement rebalances the box with.
+  std::vector<CriticalPoint> critical_;
+  BoxResult r_;
+  BoxSummary s_;
+  Clock::time_point t0_ = Clock::now();
+};
+
+
+bool Run::start(const std::optional<Box>& start_box) {
+  const auto t = Clock::now();
+  if (start_box) {
+    if (start_box->dims() != d_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box->dims(), d_));
+    box_ = start_box->intersection(space_);
+    for (std::size_t i = 0; i < d_; ++i)
+      if (settings_.is_frozen(i)) box_.set(i, space_.lower(i), space_.upper(i));
+    if (!box_.is_valid()) throw InputError("start box: it does not overlap the design space");
+    r_.start.design = box_.center();
+    r_.start.found = true;
+    r_.start.method = "start box";
+    r_.start.detail = "exploration starts from the given box";
+  } else {
+    StartOptions so;
+    so.seed = derive_seed(o_.seed, kStartStream);
+    so.local_optimizer = o_.worst_case.local_optimizer;
+    r_.start = find_start_design(p_, ev_, space_, p_.reference(), so, archive_, std::max<std::size_t>(1, budget_ / 4));
+    box_ = Box(r_.start.design, r_.start.design);
+  }
+  s_.start = {1, used(), seconds_since(t)};
+  if (!r_.start.found) {
+    r_.message = "no good design was found to start from: " + r_.start.detail;
+    return false;
+  }
+  return true;
+}
+
+void Run::explore() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  const GrowthSettings gs{o_.min_growth_rate, o_.max_growth_rate, o_.target_good_fraction};
+  const auto explore_budget = static_cast<std::size_t>(o_.exploration_share * static_cast<double>(budget_));
+  double rate = o_.initial_growth_rate;
+  double best_edge = -std::numeric_limits<double>::infinity();
+  std::size_t stall = 0, iterations = 0;
+  while (used() < explore_budget && r_.history.size() < o_.max_iterations) {
+    const std::size_t n = std::min(n_, left());
+    if (n == 0) break;
+    const Box grown = grow_box(box_, space_, rate, settings_.frozen);
+    const Matrix x = sample_box(o_.exploration_sampling, grown, n, derive_seed(o_.seed, kExploreStream + iterations));
+    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    ++iterations;
+    std::vector<std::size_t> good, bad;
+    split(first, archive_.size(), good, bad);
+    // An overshoot (far fewer good samples than aimed at) leaves too few
+    // samples to trim the large grown box reliably: keep the previous box and
+    // grow less (the bad samples are remembered). At the smallest rate, or
+    // when the trim keeps no good sample, there is nothing better to do.
+    const double good_fraction = static_cast<double>(good.size()) / static_cast<double>(n);
+    const bool overshoot = good_fraction < o_.overshoot_fraction * o_.target_good_fraction && rate > o_.min_growth_rate;
+    if (!overshoot) {
+      const TrimResult trimmed =
+          trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), settings_);
+      if (trimmed.cuts) ++s_.sample_trims;
+      if (trimmed.good_kept > 0) box_ = trimmed.box;
+    } else {
+      ++s_.rollbacks;
+    }
+    rate = adapt_growth_rate(rate, good.size(), n, gs);
+    record(BoxPhase::explore, n, good.size(), rate);
+    const double edge = mean_log_edge(box_);
+    if (edge > best_edge + std::log1p(o_.stall_growth)) {
+      best_edge = edge;
+      stall = 0;
+    } else if (++stall >= o_.stall_iterations) {
+      break;
+    }
+  }
+  s_.explore = {iterations, used() - e0, seconds_since(t)};
+}
+
+// Whether proving the statement on the current box would take more samples
+// than it is worth: the normal approximation of the posterior, with the
+// posterior mean bad fraction b, needs about z^2 b (1 - b) / (1 - target -
+// b)^2 samples; beyond the pool plus `proof_effort` x the all-good sample
+// size, a trim (which removes the bad samples' regions and makes the box
+// purer) is cheaper than more evidence.
+bool Run::hopeless(const PurityStatement& st) const {
+  const double n = static_cast<double>(st.samples);
+  const double b = (static_cast<double>(st.samples - st.good) + 1.0) / (n + 2.0);
+  const double gap = (1.0 - o_.target_purity) - b;
+  if (!(gap > 0.0)) return true;
+  const double z = std::sqrt(2.0) * boost::math::erf_inv(2.0 * st.required - 1.0);
+  const double needed = z * z * b * (1.0 - b) / (gap * gap);
+  return needed - n > o_.proof_effort * static_cast<double>(samples_for_statement(o_.target_purity, st.required));
+}
+
+void Run::consolidate() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  std::size_t iterations = 0;
+  pool_.clear();
+  // Two stages alternate. Purging trims at every bad sample and tests
+  // nothing, so it spends none of the error 1 - C; after a batch's worth of
+  // consecutive good samples the box looks clean, and testing starts on
+  // fresh samples. A test that turns hopeless trims and purges again.
+  const std::size_t purge_run = n_;
+  bool testing = false, accepted = false;
+  std::size_t clean_run = 0;
+  auto trim_at = [&](std::size_t i, const std::vector<std::size_t>& shaping) {
+    std::vector<std::size_t> good, bad;
+    for (auto k : shaping) (archive_.good(k) ? good : bad).push_back(k);
+    if (o_.remember_bad_samples) bad = bad_to_exclude(box_, 0, i + 1);
+    const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad), settings_);
+    if (trimmed.cuts) ++s_.sample_trims;
+    box_ = trimmed.box;
+  };
+  std::vector<std::size_t> purge;  // the samples read while purging the current box
+  while (!accepted && left() > 0 && r_.history.size() < o_.max_iterations) {
+    const std::size_t n = std::min(n_, left());
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kConsolidateStream + iterations));
+    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    ++iterations;
+    const std::size_t batch_good = count_good(first, archive_.size());
+    // The batch is read in sample order. A trim uses only the samples read so
+    // far; the later ones did not shape the new box, so those inside it are
+    // fresh, uniform samples of it.
+    for (std::size_t i = first; i < archive_.size() && !accepted; ++i) {
+      if (!box_.contains(archive_.design(i))) continue;
+      if (!testing) {
+        purge.push_back(i);
+        if (archive_.good(i)) {
+          if (++clean_run >= purge_run && o_.mode == BoxMode::probabilistic) {
+            testing = true;
+            pool_.clear();
+          }
+        } else {
+          trim_at(i, purge);
+          purge.clear();
+          clean_run = 0;
+        }
+        continue;
+      }
+      pool_.push_back(i);
+      const PurityStatement st = pool_purity(boxes_tested_);
+      if (st.holds()) {
+        accepted = true;
+      } else if (!archive_.good(i) && hopeless(st)) {
+        trim_at(i, pool_);
+        // Every box tested spends part of the error 1 - C, also one given up
+        // early: its test ran (and failed) on the way.
+        ++boxes_tested_;
+        pool_.clear();
+        purge.clear();
+        testing = false;
+        clean_run = 0;
+      }
+    }
+    record(BoxPhase::consolidate, n, batch_good, 0.0);
+    // In certified mode the worst-case search decides the box and a fresh
+    // sample gives the statement; a clean batch is enough to hand over.
+    if (o_.mode == BoxMode::certified && o_.certified_consolidation &&
+        (batch_good == n || iterations >= o_.certified_consolidation))
+      break;
+  }
+  if (!testing) pool_.clear();
+  s_.consolidate = {iterations, used() - e0, seconds_since(t)};
+}
+
+bool Run::certify(BoxPhase phase) {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  std::size_t iterations = 0;
+  bool ok = false;
+  for (;;) {
+    if (left() == 0) {
+      r_.message = "the evaluation budget was spent before the worst-case search found no violation";
+      break;
+    }
+    const std::size_t before = archive_.size();
+    r_.worst_case = find_worst_case(p_, ev_, box_, search_options(), &archive_, &archive_, left());
+    ++s_.searches;
+    ++iterations;
+    record(phase, archive_.size() - before, count_good(before, archive_.size()), 0.0);
+    const WorstCaseResult& wc = r_.worst_case;
+    if (!wc.violates) {
+      if (wc.budget_exhausted) {
+        r_.message = "the evaluation budget ran out during the worst-case search";
+        break;
+      }
+      // The tightest points of a certified box tell the refinement which
+      // faces cannot move freely.
+      if (o_.refine)
+        for (const auto& c : wc.critical)
+          if (left() > d_) add_critical(c.design, c.margins, c.worst_margin);
+      ok = true;
+      break;
+    }
+    // Shrink against the violation: with the margin's slope there, or (a
+    // failed design, no usable slope) by moving the point's faces in by about
+    // 1 % of their width.
+    std::optional<ViolationTrim> trimmed;
+    if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size() && left() >= d_) {
+      auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
+      trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_);
+      add_critical(wc.design, wc.margins, wc.worst_margin, std::move(slope));
+    }
+    if (!trimmed) {
+      std::vector<double> slope(d_, 0.0);
+      std::size_t faces = 0;
+      for (std::size_t i = 0; i < d_; ++i) {
+        const double w = box_.width(i);
+        if (!(w > 0.0)) continue;
+        if (std::fabs(wc.design[i] - box_.upper(i)) <= kOnFaceTolerance * w) slope[i] = -1.0 / w, ++faces;
+        else if (std::fabs(wc.design[i] - box_.lower(i)) <= kOnFaceTolerance * w) slope[i] = 1.0 / w, ++faces;
+      }
+      trimmed = trim_against_violation(box_, wc.design, -0.01 * static_cast<double>(std::max<std::size_t>(faces, 1)),
+                                       slope, settings_, 0.0);
+    }
+    if (!trimmed) {
+      r_.message = "the worst-case search found a violation that no allowed trim can exclude (fixed variables or minimum widths)";
+      break;
+    }
+    box_ = trimmed->box;
+    r_.history.back().volume_fraction = volume_fraction(box_);
+    ++s_.violation_trims;
+    pool_.clear();  // the box changed: the pool no longer applies
+  }
+  BoxSummary::Phase& stats = phase == BoxPhase::refine ? s_.refine : s_.certify;
+  stats.iterations += iterations;
+  stats.evaluations += used() - e0;
+  stats.seconds += seconds_since(t);
+  return ok;
+}
+
+// Where the known critical points go when the box becomes `candidate`: a
+// cheap first test of a candidate (one batch) before the full search. The
+// linear model is optimistic where margins curve down, so a candidate on the
+// model's boundary often violates slightly; it is then trimmed against the
+// worst moved point (which becomes a critical point) and tested again.
+// Returns false when the candidate had to be given up.
+bool Run::precheck(Box& candidate) {
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    if (critical_.empty() || left() < critical_.size() + d_) return true;
+    Matrix x(static_cast<Eigen::Index>(critical_.size()), static_cast<Eigen::Index>(d_));
+    for (std::size_t k = 0; k < critical_.size(); ++k)
+      for (std::size_t i = 0; i < d_; ++i) {
+        const auto& c = critical_[k];
+        double v = c.design[i];
+        if (c.sides[i] == FaceSide::lower) v = candidate.lower(i);
+        else if (c.sides[i] == FaceSide::upper) v = candidate.upper(i);
+        x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = std::clamp(v, candidate.lower(i), candidate.upper(i));
+      }
+    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    s_.refine.evaluations += static_cast<std::size_t>(x.rows());
+    std::size_t worst = first;
+    for (std::size_t i = first; i < archive_.size(); ++i)
+      if (archive_.worst_margin(i) < archive_.worst_margin(worst)) worst = i;
+    if (archive_.worst_margin(worst) >= 0.0) return true;
+    if (archive_.design_class(worst) != DesignClass::bad) return false;
+    const auto xd = archive_.design(worst);
+    const auto m = archive_.margins(worst);
+    const std::vector<double> point(xd.begin(), xd.end());
+    const Box saved = box_;
+    box_ = candidate;  // the point lies on the candidate's faces
+    add_critical(point, std::vector<double>(m.begin(), m.end()), archive_.worst_margin(worst));
+    box_ = saved;
+    const auto trimmed = trim_against_violation(candidate, point, critical_.back().margin, critical_.back().slope, settings_);
+    if (!trimmed) return false;
+    candidate = trimmed->box;
+  }
+  return false;
+}
+
+void Run::refine() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  const double refine_s0 = s_.refine.seconds;
+  // Keep enough for the fresh purity sample.
+  const std::size_t reserve = samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_ + 1)) + n_;
+  const std::size_t spend = left() > reserve ? static_cast<std::size_t>(o_.refine_share * static_cast<double>(left() - reserve)) : 0;
+  double trust = 0.25;
+  for (std::size_t round = 0; round < 50 && used() - e0 < spend && trust >= 1.0 / 64.0; ++round) {
+    auto candidate = rebalance_box(box_, space_, critical_, settings_, trust);
+    if (!candidate) break;
+    if (!precheck(*candidate) || !(weighted_log_size(*candidate, settings_) > weighted_log_size(box_, settings_))) {
+      trust *= 0.5;
+      continue;
+    }
+    const Box saved = box_;
+    const WorstCaseResult saved_worst = r_.worst_case;
+    const std::string saved_message = r_.message;
+    box_ = *candidate;
+    // Violations the model did not know are trimmed away (and join the
+    // model); the certified result is kept only when it is larger.
+    const bool ok = certify(BoxPhase::refine);
+    if (ok && weighted_log_size(box_, settings_) > weighted_log_size(saved, settings_) + 1e-9) {
+      pool_.clear();  // a new box: the pool no longer applies
+      trust = std::min(2.0 * trust, 0.45);
+    } else {
+      box_ = saved;
+      r_.worst_case = saved_worst;
+      r_.message = saved_message;
+      trust *= 0.5;
+      if (!ok && left() == 0) break;
+    }
+  }
+  s_.refine.seconds = refine_s0 + seconds_since(t);
+}
+
+void Run::pool_statement() { r_.purity = pool_purity(o_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_); }
+
+bool Run::fresh_statement() {
+  const auto t = Clock::now();
+  const std::size_t e0 = used();
+  ++certified_tested_;  // a new box
+  const std::size_t n = std::min(
+      std::max(samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_)), n_), left());
+  if (n > 0) {
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + s_.statement.iterations));
+    pool_.clear();
+    for (std::size_t i = evaluate_into(p_, ev_, x, archive_); i < archive_.size(); ++i) pool_.push_back(i);
+  }
+  ++s_.statement.iterations;
+  s_.statement.evaluations += used() - e0;
+  s_.statement.seconds += seconds_since(t);
+  pool_statement();
+  return r_.purity.good == r_.purity.samples;
+}
+
+BoxResult Run::run(const std::optional<Box>& start_box) {
+  if (start(start_box)) {
+    explore();
+    consolidate();
+    if (o_.mode == BoxMode::probabilistic) {
+      pool_statement();
+      r_.worst_case = worst_known_design(archive_, pool_);
+      r_.converged = r_.purity.holds();
+      if (!r_.converged) r_.message = "the evaluation budget was spent before the purity statement held";
+    } else {
+      // Certify; then the statement from fresh samples. A bad design among
+      // them means the search missed a violation: certify again (the search
+      // starts from the known designs, so it finds that one).
+      for (int attempt = 0; attempt < 50; ++attempt) {
+        r_.certified = certify(BoxPhase::certify);
+        if (!r_.certified) break;
+        if (o_.refine && attempt == 0) refine();
+        // The statement rests on a fresh sample drawn after certification,
+        // never on the consolidation samples (they were tested in their own
+        // sequence, and the search started from them).
+        if (fresh_statement()) break;
+        r_.certified = false;
+        if (left() == 0) {
+          r_.message = "the evaluation budget was spent: the fresh purity sample holds bad designs the search had missed";
+          break;
+        }
+      }
+      if (r_.certified) {
+        r_.worst_case.searched = true;
+        r_.converged = r_.purity.holds();
+        if (!r_.converged)
+          r_.message = fmt::format("the box is certified, but its fresh sample of {} designs does not meet the purity statement",
+                                   r_.purity.samples);
+      } else {
+        pool_statement();
+      }
+    }
+  }
+  return finish();
+}
+
+BoxResult Run::finish() {
+  r_.box = box_.dims() ? box_ : space_;
+  r_.volume_fraction = volume_fraction(r_.box);
+  r_.evaluations = used();
+  s_.problem = p_.name;
+  s_.mode = o_.mode;
+  for (const auto& v : p_.variables) {
+    s_.variables.push_back(v.name);
+    s_.units.push_back(v.unit);
+  }
+  for (const auto& q : p_.requirements) s_.requirement_ids.push_back(q.id);
+  s_.box = r_.box;
+  s_.design_space = p_.design_space();
+  s_.volume_fraction = r_.volume_fraction;
+  s_.start_method = r_.start.method;
+  s_.start_detail = r_.start.detail;
+  s_.purity = r_.purity;
+  s_.worst_case = r_.worst_case;
+  s_.evaluations = r_.evaluations;
+  s_.budget = budget_;
+  s_.samples_per_iteration = n_;
+  s_.seconds = seconds_since(t0_);
+  s_.certified = r_.certified;
+  s_.converged = r_.converged;
+  s_.message = r_.message;
+  r_.summary = s_;
+  return std::move(r_);
+}
+
+}  // namespace
+
+BoxOptimizer::BoxOptimizer(const Problem& problem, Evaluator& evaluator, BoxOptions options)
+    : problem_(problem), evaluator_(evaluator), options_(std::move(options)) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw InputError("box options: " + why);
+  auto check = [&](const std::map<std::string, double>& m, const char* what) {
+    for (const auto& [name, v] : m) {
+      const auto i = problem.variable_index(name);
+      if (!i) throw InputError(fmt::format("box options: {}: unknown variable '{}' (not in problem '{}')", what, name, problem.name));
+      const auto& var = problem.variables[*i];
+      if (std::string_view(what) == "fixed" && (v < var.lower || v > var.upper))
+        throw InputError(fmt::format("box options: fixed: {} = {} lies outside its design-space range [{}, {}]", name, v, var.lower, var.upper));
+      if (std::string_view(what) == "minimum width" && v > var.upper - var.lower)
+        throw InputError(fmt::format("box options: minimum width: {} = {} exceeds its design-space range {}", name, v, var.upper - var.lower));
+    }
+  };
+  check(options_.fixed, "fixed");
+  check(options_.min_widths, "minimum width");
+  check(options_.weights, "weight");
+}
+
+BoxResult BoxOptimizer::run(const std::optional<Box>& start_box) {
+  Run run(problem_, evaluator_, options_);
+  return run.run(start_box);
+}
+
+BoxResult optimize_box(const Problem& problem, Evaluator& evaluator, const BoxOptions& options,
+                       const std::optional<Box>& start_box) {
+  return BoxOptimizer(problem, evaluator, options).run(start_box);
+}
+
+}  // namespace solspace
