@@ -73,6 +73,9 @@ void require_earlier(const TomlReader& settings, const std::vector<std::string>&
 // Step kinds defined in their own files.
 StepKind evaluate_step();
 StepKind sample_step();
+StepKind box_step();
+StepKind verify_step();
+StepKind verify_boxes_step();
 StepKind sweep_step();
 StepKind validate_step();
 StepKind cascade_step();

@@ -293,13 +293,16 @@
   function boxStatement(b, title) {
     const p = b.purity || {};
     const w = b.worst_case || {};
-    const ok = !w.violates;
+    const ok = !w.violates && (b.mode !== "certified" || b.certified);
     const lines = [el("b", {}, title + ": "),
       `mode ${b.mode}, ${(b.evaluations || 0).toLocaleString("en")} evaluations; volume ${pct(b.volume_fraction, 3)} of the design space. `,
       p.samples !== undefined ? `Sampled purity: ${p.good} of ${p.samples} fresh samples good; P(purity ≥ ${p.target}) at ${pct(p.confidence, 0)} confidence: lower bound ${num(p.lower_bound, 4)}. ` : "",
       w.evaluations !== undefined ? (w.violates ? `Worst-case search (${w.evaluations} evaluations) found a violating design.` :
         `Worst-case search (${w.evaluations} evaluations) found no violation.`) : ""];
-    if (b.retained_solution_space !== undefined) lines.push(` Retained solution space: ${pct(b.retained_solution_space)} of the good designs lie in the box.`);
+    const rs = b.retained_solution_space;
+    if (rs && rs.share !== null && rs.share !== undefined) lines.push(` Retained solution space: ${pct(rs.share)} of the good designs of the design space lie in the box.`);
+    if (b.mode === "certified") lines.push(b.certified ? " Certified." : ` NOT certified: ${b.message}`);
+    if (b.computed_on && b.computed_on !== "model") lines.push(` Computed on the ${b.computed_on}; see its verification on the model below.`);
     return el("div", { class: "statement " + (ok ? "good" : "bad") }, ...lines);
   }
   function verificationStatement(v, title) {
@@ -311,8 +314,9 @@
       const m = Object.entries(w.margins || {}).map(([k, x]) => `${k}: ${num(x, 3)}`).join(", ");
       parts.push(w.violates ? `Worst case VIOLATES the requirements (margins ${m}).` : `Worst case found: margins ${m} — no violation.`);
     }
-    if (v.failing_requirements && Object.keys(v.failing_requirements).length)
-      parts.push(" Failing samples per requirement: " + Object.entries(v.failing_requirements).map(([k, x]) => `${k}: ${x}`).join(", ") + ".");
+    if (v.failures && v.failures.length)
+      parts.push(" Failing samples per requirement: " + v.failures.map(f => `${f.requirement} (${f.condition}): ${f.count}`).join(", ") + ".");
+    if (v.failed) parts.push(` ${v.failed} evaluations failed (first: ${v.first_error}).`);
     return el("div", { class: "statement " + (ok ? "good" : "bad") }, ...parts);
   }
 
