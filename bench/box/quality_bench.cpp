@@ -32,6 +32,7 @@ const Variant kVariants[] = {
     {"no-memory", [](BoxOptions& o) { o.remember_bad_samples = false; }},
     {"no-rollback", [](BoxOptions& o) { o.overshoot_fraction = 0.0; }},
     {"no-slope-trim", [](BoxOptions& o) { o.slope_trim = false; }},
+    {"no-quick-search", [](BoxOptions& o) { o.quick_searches = false; }},
     {"no-refine", [](BoxOptions& o) { o.refine = false; }},
 };
 
@@ -93,7 +94,7 @@ const bool registered = [] {
     for (BoxMode mode : {BoxMode::certified, BoxMode::probabilistic})
       for (const Variant& v : kVariants) {
         const std::string name = std::string(v.name);
-        if (mode == BoxMode::probabilistic && (name == "no-slope-trim" || name == "no-refine")) continue;
+        if (mode == BoxMode::probabilistic && (name == "no-slope-trim" || name == "no-refine" || name == "no-quick-search")) continue;
         benchmark::RegisterBenchmark((std::string(p) + "/" + std::string(to_string(mode)) + "/" + name).c_str(), Quality,
                                      std::string(p), mode, &v)
             ->Iterations(1)

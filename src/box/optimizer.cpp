@@ -1,5 +1,7 @@
 #include "solspace/box/optimizer.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -64,7 +66,9 @@ class Run {
 
  private:
   std::size_t used() const { return ev_.evaluations() - ev0_; }
-  std::size_t left() const { return budget_ > used() ? budget_ - used() : 0; }
+  // Evaluations the current phase may still use; `held_back_` keeps the
+  // refinement's searches from eating the final statement's sample.
+  std::size_t left() const { return budget_ > used() + held_back_ ? budget_ - used() - held_back_ : 0; }
   double volume_fraction(const Box& b) const { return b.volume_fraction(p_.design_space()); }
   // The geometric-mean edge relative to the design space, over the weighted free variables.
   double mean_log_edge(const Box& b) const {
@@ -113,8 +117,16 @@ class Run {
     return purity_statement(good, pool_.size(), o_.target_purity, o_.confidence, boxes_tested);
   }
   bool hopeless(const PurityStatement& st) const;
-  WorstCaseOptions search_options() {
+  // `quick`: while the box still holds violations they are easy to find, so
+  // fewer corners and one short local search suffice to find the next one;
+  // only a full search may certify.
+  WorstCaseOptions search_options(bool quick = false) {
     WorstCaseOptions w = o_.worst_case;
+    if (quick) {
+      w.max_corners = std::min<std::size_t>(w.max_corners, 64);
+      w.local_starts = std::min<std::size_t>(w.local_starts, 1);
+      w.local_evaluations = (w.local_evaluations ? w.local_evaluations : 20 * (d_ + 1)) / 2;
+    }
     w.seed = derive_seed(o_.seed, kSearchStream + searches_);
     if (o_.refine) w.critical_designs = std::min<std::size_t>(d_, 8);
     ++searches_;
@@ -158,6 +170,7 @@ class Run {
   // consolidation, and (certified mode, separately) after certification.
   std::size_t boxes_tested_ = 1;
   std::size_t certified_tested_ = 0;
+  std::size_t held_back_ = 0;  // see left()
   std::size_t searches_ = 0;
   // Points the worst-case searches found, with their margins' slopes: the
   // linear model the refinement rebalances the box with.
@@ -332,17 +345,29 @@ bool Run::certify(BoxPhase phase) {
   const std::size_t e0 = used();
   std::size_t iterations = 0;
   bool ok = false;
+  // Where a margin is not smooth (a model switching between regimes), the
+  // slope promises more than a trim delivers and the search finds nearly the
+  // same violation again. Each trim that did not improve the worst margin by
+  // a third doubles the overshoot (a line search along the trim direction);
+  // one that did halves it.
+  double overshoot = 0.1;
+  double previous_margin = 0.0;
+  bool quick = false;  // the first search is a full one: the box may be clean
   for (;;) {
     if (left() == 0) {
       r_.message = "the evaluation budget was spent before the worst-case search found no violation";
       break;
     }
     const std::size_t before = archive_.size();
-    r_.worst_case = find_worst_case(p_, ev_, box_, search_options(), &archive_, &archive_, left());
+    r_.worst_case = find_worst_case(p_, ev_, box_, search_options(quick), &archive_, &archive_, left());
     ++s_.searches;
     ++iterations;
     record(phase, archive_.size() - before, count_good(before, archive_.size()), 0.0);
     const WorstCaseResult& wc = r_.worst_case;
+    if (!wc.violates && quick && !wc.budget_exhausted) {
+      quick = false;  // the quick search is clean: the full search decides
+      continue;
+    }
     if (!wc.violates) {
       if (wc.budget_exhausted) {
         r_.message = "the evaluation budget ran out during the worst-case search";
@@ -360,9 +385,14 @@ bool Run::certify(BoxPhase phase) {
     // failed design, no usable slope) by moving the point's faces in by about
     // 1 % of their width.
     std::optional<ViolationTrim> trimmed;
+    if (iterations > 1 && !wc.failed && wc.worst_margin < previous_margin * (2.0 / 3.0))
+      overshoot = std::min(2.0 * overshoot + 0.1, 12.8);
+    else
+      overshoot = std::max(0.1, 0.5 * overshoot);
+    previous_margin = wc.failed ? 0.0 : wc.worst_margin;
     if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size() && left() >= d_) {
       auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
-      trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_);
+      trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_, overshoot);
       add_critical(wc.design, wc.margins, wc.worst_margin, std::move(slope));
     }
     if (!trimmed) {
@@ -375,13 +405,22 @@ bool Run::certify(BoxPhase phase) {
         else if (std::fabs(wc.design[i] - box_.lower(i)) <= kOnFaceTolerance * w) slope[i] = 1.0 / w, ++faces;
       }
       trimmed = trim_against_violation(box_, wc.design, -0.01 * static_cast<double>(std::max<std::size_t>(faces, 1)),
-                                       slope, settings_, 0.0);
+                                       slope, settings_, overshoot - 0.1);
     }
     if (!trimmed) {
       r_.message = "the worst-case search found a violation that no allowed trim can exclude (fixed variables or minimum widths)";
       break;
     }
+    if (std::getenv("SOLSPACE_DEBUG_CERTIFY")) {
+      std::fprintf(stderr, "certify: margin %.4g req %zu overshoot %.3g by_slope %d vol %.4g -> %.4g\n  point:", wc.worst_margin, wc.requirement, overshoot,
+                   trimmed->by_slope, volume_fraction(box_), volume_fraction(trimmed->box));
+      for (std::size_t i = 0; i < d_; ++i) std::fprintf(stderr, " %.3f", (wc.design[i] - box_.lower(i)) / box_.width(i));
+      std::fprintf(stderr, "\n  widths:");
+      for (std::size_t i = 0; i < d_; ++i) std::fprintf(stderr, " %.4f", trimmed->box.width(i) / box_.width(i));
+      std::fprintf(stderr, "\n");
+    }
     box_ = trimmed->box;
+    quick = o_.quick_searches;
     r_.history.back().volume_fraction = volume_fraction(box_);
     ++s_.violation_trims;
     pool_.clear();  // the box changed: the pool no longer applies
@@ -439,6 +478,7 @@ void Run::refine() {
   // Keep enough for the fresh purity sample.
   const std::size_t reserve = samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_ + 1)) + n_;
   const std::size_t spend = left() > reserve ? static_cast<std::size_t>(o_.refine_share * static_cast<double>(left() - reserve)) : 0;
+  held_back_ = std::min(reserve, left());
   double trust = 0.25;
   for (std::size_t round = 0; round < 50 && used() - e0 < spend && trust >= 1.0 / 64.0; ++round) {
     auto candidate = rebalance_box(box_, space_, critical_, settings_, trust);
@@ -465,6 +505,7 @@ void Run::refine() {
       if (!ok && left() == 0) break;
     }
   }
+  held_back_ = 0;
   s_.refine.seconds = refine_s0 + seconds_since(t);
 }
 

@@ -259,27 +259,35 @@ std::optional<ViolationTrim> trim_against_violation(const Box& box, std::span<co
     double rate;
   };
   std::vector<Face> faces;
+  Box snapped = box;  // faces near the point moved to it, so the linear model starts at the point
   for (std::size_t i = 0; i < d; ++i) {
     const double w = box.width(i);
     if (s.is_frozen(i) || !(w > s.min_width(i)) || !(w > 0.0)) continue;
-    const double tol = kOnFaceTolerance * w;
-    if (std::fabs(x[i] - box.upper(i)) <= tol && -gradient[i] > 0.0) faces.push_back({i, true, -gradient[i]});
-    else if (std::fabs(x[i] - box.lower(i)) <= tol && gradient[i] > 0.0) faces.push_back({i, false, gradient[i]});
+    // Within kInteriorTolerance of a face counts as on it: the local search
+    // stops near faces, and a cut that close would exclude nothing.
+    const double tol = kInteriorTolerance * w;
+    if (std::fabs(x[i] - box.upper(i)) <= tol && -gradient[i] > 0.0) {
+      faces.push_back({i, true, -gradient[i]});
+      snapped.set_upper(i, std::max(x[i], box.lower(i)));
+    } else if (std::fabs(x[i] - box.lower(i)) <= tol && gradient[i] > 0.0) {
+      faces.push_back({i, false, gradient[i]});
+      snapped.set_lower(i, std::min(x[i], box.upper(i)));
+    }
   }
   const double needed = -margin * (1.0 + overshoot);
   std::optional<Box> slope_box;
   double slope_size = -std::numeric_limits<double>::infinity();
   double most = 0.0;
-  for (const auto& f : faces) most += f.rate * (box.width(f.dim) - s.min_width(f.dim));
+  for (const auto& f : faces) most += f.rate * (snapped.width(f.dim) - s.min_width(f.dim));
   if (!faces.empty() && most >= needed) {
     auto new_width = [&](const Face& f, double mu) {
-      const double w = box.width(f.dim), weight = s.weight(f.dim);
+      const double w = snapped.width(f.dim), weight = s.weight(f.dim);
       if (weight <= 0.0) return s.min_width(f.dim);
       return std::clamp(weight / (mu * f.rate), s.min_width(f.dim), w);
     };
     auto gain = [&](double mu) {
       double g = 0.0;
-      for (const auto& f : faces) g += f.rate * (box.width(f.dim) - new_width(f, mu));
+      for (const auto& f : faces) g += f.rate * (snapped.width(f.dim) - new_width(f, mu));
       return g;
     };
     // gain(mu) rises from 0 to `most` as mu grows; bisect on log(mu).
@@ -290,30 +298,39 @@ std::optional<ViolationTrim> trim_against_violation(const Box& box, std::span<co
       else hi = mid;
     }
     const double mu = std::exp(hi);
-    Box b = box;
+    Box b = snapped;
     for (const auto& f : faces) {
       const double w = new_width(f, mu);
-      if (f.upper) b.set_upper(f.dim, box.lower(f.dim) + w);
-      else b.set_lower(f.dim, box.upper(f.dim) - w);
+      if (f.upper) b.set_upper(f.dim, snapped.lower(f.dim) + w);
+      else b.set_lower(f.dim, snapped.upper(f.dim) - w);
     }
     slope_size = weighted_log_size(b, s);
     slope_box = b;
   }
 
-  // Option 2: one face moved to the point, in a variable where it lies inside.
+  // Option 2: one face moved past the point, in a variable where it lies
+  // inside. A cut exactly through the point would leave its neighbours on the
+  // new face, as bad as the point by continuity; so the cut goes on by the
+  // linearised distance to the needed margin (on the side where the margin
+  // improves), or, without a slope there, by 1 % of the width times
+  // overshoot / 0.1 (so that repeated cuts grow when the caller escalates).
   std::optional<Box> cut_box;
   double cut_size = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < d; ++i) {
     const double w = box.width(i);
     if (s.is_frozen(i) || !(w > 0.0)) continue;
-    const double tol = kOnFaceTolerance * w;
+    const double tol = kInteriorTolerance * w;
     if (!(x[i] > box.lower(i) + tol && x[i] < box.upper(i) - tol)) continue;
     for (bool upper : {true, false}) {
-      const double keep = upper ? x[i] - box.lower(i) : box.upper(i) - x[i];
-      if (keep < s.min_width(i)) continue;
+      // upper: keep [lower, x - delta]; the margin improves there when the slope is negative.
+      const double g = upper ? -gradient[i] : gradient[i];
+      if (gradient[i] != 0.0 && !(g > 0.0)) continue;
+      const double delta = g > 0.0 ? needed / g : 0.01 * w * std::max(overshoot, 0.1) / 0.1;
+      const double keep = (upper ? x[i] - box.lower(i) : box.upper(i) - x[i]) - delta;
+      if (!(keep > 0.0) || keep < s.min_width(i)) continue;
       Box b = box;
-      if (upper) b.set_upper(i, x[i]);
-      else b.set_lower(i, x[i]);
+      if (upper) b.set_upper(i, x[i] - delta);
+      else b.set_lower(i, x[i] + delta);
       const double size = weighted_log_size(b, s);
       if (size > cut_size) {
         cut_size = size;

@@ -181,12 +181,14 @@ RunSummary run_workflow(const LoadedProblem& loaded, const RunOptions& options) 
     r["seed"] = step_seed;
     r["wall_s"] = wall;
     r["evaluations"] = evals;
+    if (result.other_evaluations) r["other_evaluations"] = result.other_evaluations;
     r["files"] = result.files;
     r["summary"] = result.summary;
     save_manifest();
     finished.push_back({s.name, s.kind, dir, result.summary});
     summary.steps.push_back({s.name, s.kind, "done", wall, evals, ""});
-    log(fmt::format("      done in {:.2f} s, {} evaluations", wall, evals));
+    log(fmt::format("      done in {:.2f} s, {} evaluations{}", wall, evals,
+                    result.other_evaluations ? fmt::format(" (+ {} of other models)", result.other_evaluations) : ""));
   }
 
   manifest["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();

@@ -44,6 +44,9 @@ struct StepContext {
 struct StepResult {
   Json summary = Json::object();    // recorded in run.json and shown in the report
   std::vector<std::string> files;   // written into the step folder, relative names
+  // Evaluations of models other than the system model (components, a
+  // surrogate), counted with the step's own.
+  std::size_t other_evaluations = 0;
 };
 
 struct StepKind {

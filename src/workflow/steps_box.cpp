@@ -182,6 +182,7 @@ StepResult run_box(StepContext& ctx) {
 
   StepResult result;
   result.files = {"box.json", "requirements.csv"};
+  if (surrogate_evaluator) result.other_evaluations = surrogate_evaluator->evaluations();
   result.summary = {{"mode", std::string(to_string(r.mode))},
                     {"computed_on", on},
                     {"certified", r.certified},

@@ -104,6 +104,7 @@ StepResult run_optimize(StepContext& ctx) {
   write_json_file(ctx.path("result.json"), j);
   write_file_atomically(ctx.path("history.csv"), r.history_csv());
   result.files = {"result.json", "history.csv"};
+  result.other_evaluations = r.evaluations;
   result.summary = {{"component", c.problem.name}, {"component_file", file}, {"feasible", r.feasible},
                     {"evaluations", r.evaluations}, {"objective_value", r.objective}, {"qoi", j["qoi"]}, {"design", j["design"]}};
   return result;
@@ -127,6 +128,7 @@ StepResult run_doe(StepContext& ctx) {
   j["problem"] = problem_json(c.problem);
   write_json_file(ctx.path("admissible.json"), j);
   result.files = {"doe.csv", "admissible.json"};
+  result.other_evaluations = o.samples;
   result.summary = {{"component", c.problem.name}, {"component_file", file}, {"samples", o.samples},
                     {"admissible", r.admissible.size()}, {"failed", r.classes.count(DesignClass::failed)}};
   return result;

@@ -195,14 +195,25 @@ TEST(Trim, SlopeTrimMeetsItsLinearTargetAndSharesTheShrinkOptimally) {
 }
 
 TEST(Trim, SlopeTrimCutsThroughAnInteriorViolation) {
-  // A violation strictly inside the box (zero slope there): one face moves to
-  // it, in the variable and on the side that keep the most volume.
+  // A violation strictly inside the box (zero slope there): one face moves
+  // past it by 1 % of the width, in the variable and on the side that keep
+  // the most volume.
   const Box box({0, 0}, {10, 10});
   const auto t = trim_against_violation(box, std::vector<double>{8.5, 4}, -0.2, std::vector<double>{0, 0}, TrimSettings{});
   ASSERT_TRUE(t.has_value());
   EXPECT_FALSE(t->by_slope);
-  EXPECT_DOUBLE_EQ(t->box.upper(0), 8.5);
+  EXPECT_DOUBLE_EQ(t->box.upper(0), 8.4);
   EXPECT_EQ(t->box.lower(1), 0.0);
+  // With a slope in the cut variable the cut goes past the point to where the
+  // linearised margin reaches overshoot * |margin|: 8.5 - 0.2 * 1.1 / 0.5.
+  const auto s = trim_against_violation(box, std::vector<double>{8.5, 4}, -0.2, std::vector<double>{-0.5, 0}, TrimSettings{});
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->box.upper(0), 8.5 - 0.44, 1e-12);
+  // A point 0.5 % of the width from a face counts as on it: no sliver cut.
+  const auto f = trim_against_violation(box, std::vector<double>{9.95, 4}, -0.2, std::vector<double>{-0.5, 0}, TrimSettings{});
+  ASSERT_TRUE(f.has_value());
+  EXPECT_TRUE(f->by_slope);
+  EXPECT_NEAR(f->box.upper(0), 9.95 - 0.44, 1e-9);  // from the point, not the face
   // Nothing may move: no trim.
   TrimSettings frozen;
   frozen.frozen = {true, true};

@@ -56,6 +56,9 @@ try {
     traces: (gd.data || []).map(t => ({ name: t.name, type: t.type, n: (t.x || []).length })),
     shapes: ((gd.layout || {}).shapes || []).filter(s => s.type === "rect").length,
     rendered: !!gd._fullLayout,
+    // what is drawn, not what was passed: SVG markers in the plot
+    drawn: gd.querySelectorAll(".scatterlayer .trace path.point").length,
+    named: (gd.data || []).filter(t => t.name === "named designs").reduce((a, t) => a + (t.x || []).filter(v => v !== undefined).length, 0),
   })));
   check(plots.length > 0 && plots.every(p => p.rendered), `all ${plots.length} plots rendered`);
   const projections = plots.filter(p => p.id.startsWith("projection-"));
@@ -64,6 +67,7 @@ try {
     const points = p.traces.filter(t => t.name !== "named designs").reduce((a, t) => a + t.n, 0);
     check(points === samples, `${p.id}: ${points} sample points, expected ${samples}`);
     check(p.shapes === expectedBoxes, `${p.id}: ${p.shapes} boxes, expected ${expectedBoxes}`);
+    check(p.drawn === samples + p.named, `${p.id}: ${p.drawn} markers drawn, expected ${samples} samples + ${p.named} named designs`);
   }
   const sweeps = plots.filter(p => p.id.startsWith("sweep-"));
   for (const s of run.steps.filter(s => s.kind === "sweep")) {

@@ -123,6 +123,9 @@ struct BoxOptions {
   // at the violation (all faces of that point at once, as little volume lost
   // as possible) rather than by one cut.
   bool slope_trim = true;
+  // Certified mode: after a trim, search quickly (64 corners, one short local
+  // search) for the next violation; a full search still certifies.
+  bool quick_searches = true;
   // Certified mode: afterwards, push each face outward while the worst-case
   // search on the added slab finds no violation.
   bool refine = true;

@@ -58,7 +58,8 @@ struct ViolationTrim {
 // slope of that margin at the point. The new box lies inside `box` and aims at
 // a linearised margin of -margin * overshoot above zero at the moved point.
 // A point inside the box in some variables can also be cut out there (one
-// face moved to the point); the option that keeps more volume wins. nullopt
+// face moved past the point by the linearised distance to the needed margin);
+// the option that keeps more volume wins. nullopt
 // when no allowed move can exclude the point.
 std::optional<ViolationTrim> trim_against_violation(const Box& box, std::span<const double> point, double margin,
                                                     std::span<const double> gradient, const TrimSettings& settings,
@@ -66,5 +67,8 @@ std::optional<ViolationTrim> trim_against_violation(const Box& box, std::span<co
 
 // Tolerance, relative to the width, within which a point counts as lying on a face.
 inline constexpr double kOnFaceTolerance = 1e-6;
+// trim_against_violation() treats a point within this share of the width
+// from a face as lying on it (a cut there would exclude almost nothing).
+inline constexpr double kInteriorTolerance = 0.01;
 
 }  // namespace solspace

@@ -57,12 +57,20 @@
     return el("section", { id }, el("h2", {}, title), ...content);
   }
 
-  // WebGL keeps thousands of points smooth; fall back to SVG where it is missing.
+  // WebGL keeps many thousands of points smooth, but a browser keeps only
+  // about 16 WebGL contexts alive (one or more per plot) and drops the
+  // oldest, which then render blank. So SVG, which is sharp in exports too,
+  // draws plots of up to 5,000 points, and WebGL the larger ones.
   const webgl = (() => {
-    try { const c = document.createElement("canvas"); return !!(c.getContext("webgl") || c.getContext("experimental-webgl")); }
-    catch (e) { return false; }
+    try {
+      const gl = document.createElement("canvas").getContext("webgl");
+      const ok = !!gl;
+      if (gl && gl.getExtension("WEBGL_lose_context")) gl.getExtension("WEBGL_lose_context").loseContext();
+      return ok;
+    } catch (e) { return false; }
   })();
-  const scatterType = webgl ? "scattergl" : "scatter";
+  const svgPointLimit = 5000;
+  const scatterTypeFor = points => (webgl && points > svgPointLimit ? "scattergl" : "scatter");
 
   const svgButton = {
     name: "Download as SVG",
@@ -174,7 +182,7 @@
       const traces = present.map(cls => {
         const idx = [];
         for (let i = 0; i < n; i++) if (classes[i] === cls) idx.push(i);
-        return { type: scatterType, mode: "markers", name: cls, x: idx.map(i => cols[xv.name][i]), y: idx.map(i => cols[yv.name][i]),
+        return { type: scatterTypeFor(n), mode: "markers", name: cls, x: idx.map(i => cols[xv.name][i]), y: idx.map(i => cols[yv.name][i]),
                  text: idx.map(i => hover[i]), hovertemplate: "%{text}<extra></extra>",
                  marker: { size: 4, color: colorOf(cls), opacity: cls === "good" ? 0.8 : 0.55 }, legendgroup: cls, showlegend: k === 0 };
       });
@@ -236,7 +244,7 @@
             shapes.push({ type: "line", x0: lim, x1: lim, y0: lo, y1: hi, line: { color: "#c0392b", dash: "dash", width: 1 } });
             shapes.push({ type: "line", x0: lo, x1: hi, y0: lim, y1: lim, line: { color: "#c0392b", dash: "dash", width: 1 } });
           }
-        grid.appendChild(plot(`parity-${s.name}-${q}`, [{ type: scatterType, mode: "markers", name: q, x: t, y: pr,
+        grid.appendChild(plot(`parity-${s.name}-${q}`, [{ type: scatterTypeFor(t.length), mode: "markers", name: q, x: t, y: pr,
             text: cols.line.map(l => `line ${l}`), hovertemplate: `%{text}<br>true %{x:.4g}<br>predicted %{y:.4g}<extra></extra>`,
             marker: { size: 4, color: "#1f77b4", opacity: 0.6 }, showlegend: false }], {
           title: { text: `${q}: out-of-fold predicted against true`, font: { size: 14 } },
@@ -280,8 +288,9 @@
     ];
     const content = [plot("box-history", traces, {
       title: { text: "Box optimisation history", font: { size: 14 } },
-      xaxis: { title: { text: "iteration" } }, yaxis: { title: { text: "volume fraction" }, type: "log" },
-      yaxis2: { title: { text: "good fraction of the iteration's samples" }, overlaying: "y", side: "right", range: [0, 1.05] } }, "wide")];
+      xaxis: { title: { text: "iteration" } }, yaxis: { title: { text: "volume fraction" }, type: "log", exponentformat: "power" },
+      yaxis2: { title: { text: "good fraction of the iteration's samples" }, overlaying: "y", side: "right", range: [0, 1.05] },
+      margin: { l: 70, r: 80, t: 36, b: 56 } }, "wide")];
     content.push(boxStatement(boxFile, "Box computation"));
     for (const v of stepsOf("verify")) {
       const f = v.files["verify.json"];
@@ -295,7 +304,7 @@
     const w = b.worst_case || {};
     const ok = !w.violates && (b.mode !== "certified" || b.certified);
     const lines = [el("b", {}, title + ": "),
-      `mode ${b.mode}, ${(b.evaluations || 0).toLocaleString("en")} evaluations; volume ${pct(b.volume_fraction, 3)} of the design space. `,
+      `mode ${b.mode}, ${(b.evaluations || 0).toLocaleString("en")} evaluations; volume fraction ${num(b.volume_fraction, 3)} of the design space. `,
       p.samples !== undefined ? `Sampled purity: ${p.good} of ${p.samples} fresh samples good; P(purity ≥ ${p.target}) at ${pct(p.confidence, 0)} confidence: lower bound ${num(p.lower_bound, 4)}. ` : "",
       w.evaluations !== undefined ? (w.violates ? `Worst-case search (${w.evaluations} evaluations) found a violating design.` :
         `Worst-case search (${w.evaluations} evaluations) found no violation.`) : ""];
@@ -363,7 +372,12 @@
     for (const ts of data.time_series) {
       const t = ts.columns[ts.names[0]];
       let i0 = 0, i1 = t.length;
-      if (ts.window) {
+      const inWindow = ts.columns.in_window;
+      if (!ts.window && inWindow && inWindow.some(v => v > 0)) {
+        // the steady-state cycles the QoIs were computed from (the model marks them)
+        i0 = inWindow.findIndex(v => v > 0);
+        i1 = inWindow.length - [...inWindow].reverse().findIndex(v => v > 0);
+      } else if (ts.window) {
         i0 = t.findIndex(x => x >= ts.window[0]);
         i1 = t.findIndex(x => x > ts.window[1]);
         if (i0 < 0) i0 = 0;
@@ -381,9 +395,65 @@
           title: { text: `${ts.design}: holding-point acceleration, ${axis}`, font: { size: 14 } },
           xaxis: { title: { text: "time [s]" } }, yaxis: { title: { text: "acceleration [m/s²]" } } }, "wide"));
       }
-      content.push(el("h3", {}, `Design '${ts.design}'`), ts.note ? el("p", { class: "note" }, ts.note) : null, grid);
+      content.push(el("h3", {}, `Design '${ts.design}'`), ts.note ? el("p", { class: "note" }, ts.note) : null, grid,
+        el("p", { class: "note" }, `Shown: t = ${num(tt[0], 4)} … ${num(tt[tt.length - 1], 4)} s` +
+          `${ts.window ? " (time_window)" : inWindow ? " (the window the QoIs use)" : ""}; the whole run is in report-files/timeseries-${ts.design}.csv.`));
     }
     main.appendChild(section("time-series", "Time series", ...content));
+  }
+
+  // ---------- component design (steps 3 and 4: cascade, optimisation, DoE, assembly) ----------
+  {
+    const content = [];
+    const fmtRange = (lo, hi) => `${num(lo, 4)} … ${num(hi, 4)}`;
+    for (const c of stepsOf("cascade")) {
+      for (const comp of c.summary.components || []) {
+        content.push(el("h3", {}, `Requirements of '${comp.component}' (from the system box)`));
+        content.push(table(["component QoI", "unit", "lower", "upper", "from system variable"],
+          comp.requirements.map(r => [r.qoi, r.unit, num(r.lower, 5), num(r.upper, 5),
+                                      r.from_variable + (r.factor !== 1 ? ` × ${num(r.factor)}` : "")]), [2, 3]));
+      }
+    }
+    for (const o of stepsOf("component-optimize")) {
+      const r = o.files["result.json"];
+      if (!r) continue;
+      content.push(el("h3", {}, `Optimisation '${o.name}': ${r.problem}`));
+      content.push(el("div", { class: "statement " + (r.feasible ? "good" : "bad") },
+        el("b", {}, r.feasible ? "A design meets every component requirement: " : "No design found that meets every requirement: "),
+        `${r.algorithm}, objective ${r.objective}, ${r.evaluations} evaluations (${r.stop_reason}).`));
+      const detail = Object.entries(r.design).map(([k, v]) => `${k} = ${num(v, 5)}`).join(", ");
+      content.push(el("p", {}, "Design details: " + detail));
+      content.push(table(["requirement", "value", "margin", "result"],
+        r.requirements.map(q => [q.text, num(q.value, 5), num(q.margin, 3), mark(q.holds)]), [1, 2]));
+      const h = o.files["history.csv"];
+      if (h && h.rows > 1)
+        content.push(plot(`optimize-${o.name}`, [
+          { type: "scatter", mode: "lines+markers", name: "worst normalised margin", x: h.columns.evaluation, y: h.columns.worst_margin,
+            marker: { size: 4, color: h.columns.feasible.map(f => f ? "#2e7d32" : "#c0392b") },
+            hovertemplate: "evaluation %{x}<br>worst margin %{y:.4g}<extra></extra>" }], {
+          title: { text: `${o.name}: convergence`, font: { size: 14 } }, xaxis: { title: { text: "evaluation" } },
+          yaxis: { title: { text: "worst normalised margin (≥ 0: feasible)" } },
+          shapes: [{ type: "line", xref: "paper", x0: 0, x1: 1, y0: 0, y1: 0, line: { color: "#c0392b", dash: "dash", width: 1 } }] }));
+    }
+    for (const d of stepsOf("component-doe")) {
+      const a = d.files["admissible.json"];
+      if (!a) continue;
+      const cvars = a.problem.variables.map(v => v.name), cqois = a.problem.qois.map(q => q.name);
+      content.push(el("h3", {}, `Design of experiments '${d.name}': ${a.problem.name}`));
+      content.push(el("p", {}, `${a.good} of ${a.samples} designs (${a.method}) meet every component requirement; ${a.failed} evaluations failed. ` +
+        "All admissible designs, best margin first:"));
+      content.push(table(["sample", ...cvars, ...cqois, "worst margin"],
+        a.admissible.map(x => [x.sample, ...cvars.map(v => num(x.design[v], 4)), ...cqois.map(q => num(x.qoi[q], 4)), num(x.worst_margin, 3)]),
+        [...Array(cvars.length + cqois.length + 2).keys()].slice(1)));
+    }
+    const asm = lastStep("assemble");
+    if (asm && asm.files["design.json"]) {
+      const j = asm.files["design.json"];
+      content.push(el("h3", {}, `The assembled system design '${j.name}'`));
+      content.push(table(["variable", "value", "unit", "from"],
+        vars.map(v => [v.name, num(j.values[v.name], 5), v.unit, j.sources[v.name] || `the ${j.base}`]), [1]));
+    }
+    if (content.length) main.appendChild(section("components", "Component design", ...content));
   }
 
   // ---------- validation (Table 13 style) ----------
@@ -410,11 +480,12 @@
 
   // ---------- run facts ----------
   main.appendChild(section("run", "Run facts",
-    table(["step", "kind", "status", "evaluations", "wall time [s]"],
-      run.steps.map(s => [s.name, s.kind, s.status, (s.evaluations || 0).toLocaleString("en"), num(s.wall_s || 0, 3)]), [3, 4]),
+    table(["step", "kind", "status", "system-model evaluations", "other models (component, surrogate)", "wall time [s]"],
+      run.steps.map(s => [s.name, s.kind, s.status, (s.evaluations || 0).toLocaleString("en"),
+                          s.other_evaluations ? s.other_evaluations.toLocaleString("en") : "", num(s.wall_s || 0, 3)]), [3, 4, 5]),
     el("p", { class: "note" }, `solspace ${run.solspace_version}; problem file ${run.problem_file} (hash ${run.problem_hash}); ` +
       `seed ${run.seed}; ${run.threads} threads; started ${run.started}${run.finished ? ", finished " + run.finished : ""}. ` +
-      `Charts: ${webgl ? "WebGL" : "SVG"} rendering; use the camera icons to save PNG or SVG.`)));
+      `Charts: SVG${webgl ? ", WebGL above " + svgPointLimit.toLocaleString("en") + " points" : ""}; use the camera icons to save PNG or SVG.`)));
 
   // ---------- table of contents and drawing ----------
   for (const [id, title] of sections) nav.appendChild(el("a", { href: "#" + id }, title));
