@@ -49,7 +49,7 @@ std::map<std::string, double> variable_table(const TomlReader& s, const char* ke
 
 // `fix` is a list of variable names (held at their reference) or a table of values.
 std::map<std::string, double> fixed_variables(const TomlReader& s, const Problem& p) {
-  if (s.optional_table("fix")) return variable_table(s, "fix", p);
+  if (s.has("fix") && s.node("fix")->is_table()) return variable_table(s, "fix", p);
   std::map<std::string, double> out;
   if (!s.has("fix")) return out;
   for (const auto& name : s.string_list("fix")) {

@@ -125,10 +125,12 @@ TEST(Workflow, ResumeRerunsAChangedStepAndEverythingAfterIt) {
   r = run_cli({"run", problem.string(), "-o", out, "--resume"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   m = manifest(out);
-  EXPECT_EQ(m["steps"][0]["status"], "reused");
-  EXPECT_EQ(m["steps"][1]["status"], "reused");
-  EXPECT_EQ(m["steps"][2]["status"], "done");
-  EXPECT_EQ(m["steps"][3]["status"], "done");
+  // The steps are evaluate, sample, box, verify, sweep, validate.
+  ASSERT_EQ(m["steps"].size(), 6u);
+  ASSERT_EQ(m["steps"][4]["kind"], "sweep");
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(m["steps"][i]["status"], "reused") << m["steps"][i]["name"];
+  EXPECT_EQ(m["steps"][4]["status"], "done");
+  EXPECT_EQ(m["steps"][5]["status"], "done");
 
   // A change outside [workflow] changes every step's inputs.
   const auto lim = text.find("max = \"32*g\"");
