@@ -1,7 +1,5 @@
 #include "solspace/box/optimizer.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -410,14 +408,6 @@ bool Run::certify(BoxPhase phase) {
     if (!trimmed) {
       r_.message = "the worst-case search found a violation that no allowed trim can exclude (fixed variables or minimum widths)";
       break;
-    }
-    if (std::getenv("SOLSPACE_DEBUG_CERTIFY")) {
-      std::fprintf(stderr, "certify: margin %.4g req %zu overshoot %.3g by_slope %d vol %.4g -> %.4g\n  point:", wc.worst_margin, wc.requirement, overshoot,
-                   trimmed->by_slope, volume_fraction(box_), volume_fraction(trimmed->box));
-      for (std::size_t i = 0; i < d_; ++i) std::fprintf(stderr, " %.3f", (wc.design[i] - box_.lower(i)) / box_.width(i));
-      std::fprintf(stderr, "\n  widths:");
-      for (std::size_t i = 0; i < d_; ++i) std::fprintf(stderr, " %.4f", trimmed->box.width(i) / box_.width(i));
-      std::fprintf(stderr, "\n");
     }
     box_ = trimmed->box;
     quick = o_.quick_searches;

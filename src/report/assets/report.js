@@ -34,12 +34,13 @@
   function pct(v, digits) { return v === null || v === undefined ? "–" : (100 * v).toFixed(digits === undefined ? 1 : digits) + " %"; }
   function table(headers, rows, numericCols) {
     const numeric = new Set(numericCols || []);
-    return el("table", {},
+    // wide tables scroll sideways instead of squeezing their last columns
+    return el("div", { class: "table-wrap" }, el("table", {},
       el("thead", {}, el("tr", {}, headers.map((h, i) => el("th", numeric.has(i) ? { class: "num" } : {}, h)))),
       el("tbody", {}, rows.map(r => el("tr", {}, r.map((c, i) => {
         if (c instanceof Node) return el("td", numeric.has(i) ? { class: "num" } : {}, c);
         return el("td", numeric.has(i) ? { class: "num" } : {}, c === null || c === undefined ? "–" : String(c));
-      })))));
+      }))))));
   }
   function mark(ok) { return el("span", { class: ok ? "pass" : "fail" }, ok ? "✔ pass" : "✘ fail"); }
   function unitOf(name) {
@@ -179,16 +180,25 @@
     const grid = el("div", { class: "grid" });
     data.pairs.forEach(([xi, yi], k) => {
       const xv = vars[xi], yv = vars[yi];
-      const traces = present.map(cls => {
+      // bad classes first, so the good designs are drawn on top of them
+      const traces = [...present].reverse().map(cls => {
         const idx = [];
         for (let i = 0; i < n; i++) if (classes[i] === cls) idx.push(i);
         return { type: scatterTypeFor(n), mode: "markers", name: cls, x: idx.map(i => cols[xv.name][i]), y: idx.map(i => cols[yv.name][i]),
                  text: idx.map(i => hover[i]), hovertemplate: "%{text}<extra></extra>",
-                 marker: { size: 4, color: colorOf(cls), opacity: cls === "good" ? 0.8 : 0.55 }, legendgroup: cls, showlegend: k === 0 };
+                 marker: { size: cls === "good" ? 5 : 4, color: colorOf(cls), opacity: cls === "good" ? 0.9 : 0.5 },
+                 legendgroup: cls, showlegend: k === 0 };
       });
-      const designs = problem.designs.filter(d => d.name !== "");
-      traces.push({ type: "scatter", mode: "markers+text", name: "named designs", x: designs.map(d => d.values[xv.name]),
-                    y: designs.map(d => d.values[yv.name]), text: designs.map(d => d.name), textposition: "top right",
+      // Named designs that coincide in this projection share one labelled marker.
+      const spots = new Map();
+      for (const d of problem.designs.filter(d => d.name !== "")) {
+        const key = `${d.values[xv.name]}|${d.values[yv.name]}`;
+        if (!spots.has(key)) spots.set(key, { x: d.values[xv.name], y: d.values[yv.name], names: [] });
+        spots.get(key).names.push(d.name);
+      }
+      const designs = [...spots.values()];
+      traces.push({ type: "scatter", mode: "markers+text", name: "named designs", x: designs.map(d => d.x),
+                    y: designs.map(d => d.y), text: designs.map(d => d.names.join(", ")), textposition: "top right",
                     marker: { size: 9, color: "#000", symbol: "diamond-open", line: { width: 2 } },
                     hovertemplate: "%{text}<br>" + xv.name + " = %{x}<br>" + yv.name + " = %{y}<extra></extra>",
                     legendgroup: "named", showlegend: k === 0 });
@@ -201,7 +211,8 @@
       grid.appendChild(plot(`projection-${xv.name}-${yv.name}`, traces, {
         title: { text: `${yv.name} over ${xv.name}`, font: { size: 14 } },
         xaxis: { title: { text: label(xv.name) }, range: [xv.lower, xv.upper] },
-        yaxis: { title: { text: label(yv.name) }, range: [yv.lower, yv.upper] }, shapes, annotations }));
+        yaxis: { title: { text: label(yv.name) }, range: [yv.lower, yv.upper] }, shapes, annotations,
+        legend: { orientation: "h", y: -0.2, traceorder: "reversed" } }));
     });
     const legend = el("p", { class: "legend-note" },
       `${n.toLocaleString("en")} sampled designs (${sampleStep.summary.method}): ` +
