@@ -50,13 +50,24 @@ StartResult find_start_design(const Problem& problem, Evaluator& evaluator, cons
   }
   r.reference_violations = ref_result.ok(0) ? ref_class.violated_names(problem, 0) : "evaluation failed: " + ref_result.errors[0];
 
-  // 2. A space-filling sample: its best good design.
-  const std::size_t n = std::min(options.samples ? options.samples : std::max<std::size_t>(32, 8 * (d + 1)), budget - used);
-  const std::size_t first = evaluate_into(problem, evaluator, sample_box(SamplingMethod::sobol, space, n, derive_seed(options.seed, 1)), archive);
-  used += n;
-  std::size_t best = ref_index;
-  for (std::size_t i = first; i < archive.size(); ++i)
-    if (archive.worst_margin(i) > archive.worst_margin(best)) best = i;
+  // 2. A space-filling sample: its best good design. Where good designs are
+  // rare (a few per cent of the space, as in the rammer), the first sample
+  // may hold none; it then doubles, up to a tenth of the budget, before the
+  // local searches: a sampled good design with the largest margin is a better
+  // start than a local search's design, which may end barely inside.
+  const std::size_t n0 = std::min(options.samples ? options.samples : std::max<std::size_t>(32, 8 * (d + 1)), budget - used);
+  const std::size_t sample_cap = std::max(n0, budget / 10);
+  const std::size_t first = archive.size();
+  std::size_t n = 0, best = ref_index;
+  for (std::size_t round = 0, batch = n0; batch > 0; ++round) {
+    const std::size_t from = evaluate_into(problem, evaluator, sample_box(SamplingMethod::sobol, space, batch, derive_seed(options.seed, 1 + round)), archive);
+    used += batch;
+    n += batch;
+    for (std::size_t i = from; i < archive.size(); ++i)
+      if (archive.worst_margin(i) > archive.worst_margin(best)) best = i;
+    if (archive.good(best)) break;
+    batch = std::min({n, sample_cap > n ? sample_cap - n : 0, budget - used});
+  }
   if (archive.good(best))
     return take(best, "space-filling sample", fmt::format("the best of {} Sobol designs in the design space", n));
 

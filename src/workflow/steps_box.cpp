@@ -5,6 +5,7 @@
 //                 with a fresh sample and a worst-case search;
 //   verify-boxes  the same for several boxes, e.g. a box from a paper or a
 //                 previous release, side by side with the computed one.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -141,9 +142,33 @@ std::string statement_line(const std::string& what, const Verification& v) {
                      v.evaluations, v.violates ? "  VIOLATES" : "");
 }
 
+// The problem as the surrogate sees it: its QoIs are the surrogate's outputs
+// (in its order, since the model defines the QoI columns), and the
+// requirements on them. A requirement on a QoI the surrogate does not
+// predict cannot be checked on it: an error, not a silently looser box.
+Problem as_seen_by(const Problem& p, const Model& surrogate, const std::string& step) {
+  Problem q = p;
+  q.qois.clear();
+  q.requirements.clear();
+  const auto outputs = surrogate.output_names();
+  for (const auto& name : outputs) {
+    const auto i = p.qoi_index(name);
+    q.qois.push_back(i ? p.qois[*i] : Qoi{name, "", ""});
+  }
+  for (const auto& r : p.requirements) {
+    const auto it = std::find(outputs.begin(), outputs.end(), r.qoi);
+    if (it == outputs.end())
+      throw InputError(fmt::format("surrogate step '{}' does not predict '{}', which requirement {} ({}) needs; "
+                                   "list it in that step's `qois`", step, r.qoi, r.id, r.describe()));
+    Requirement moved = r;
+    moved.qoi_index = static_cast<std::size_t>(it - outputs.begin());
+    q.requirements.push_back(std::move(moved));
+  }
+  return q;
+}
+
 StepResult run_box(StepContext& ctx) {
-  const Problem& p = ctx.problem;
-  BoxOptions bo = read_box_options(ctx.settings, p);
+  BoxOptions bo = read_box_options(ctx.settings, ctx.problem);
   bo.seed = ctx.seed;
   std::optional<Box> start;
   if (const auto name = ctx.settings.optional_string("start_box")) start = resolve_box(ctx, *name);
@@ -152,17 +177,22 @@ StepResult run_box(StepContext& ctx) {
   // afterwards checks it on the true model (the step's evaluator).
   const bool on_surrogate = ctx.settings.string_or("on", "model") == "surrogate";
   std::unique_ptr<Evaluator> surrogate_evaluator;  // (optional<Evaluator> trips Model's constructor concept)
+  std::optional<Problem> surrogate_problem;
   std::string on = "model";
   if (on_surrogate) {
     const FinishedStep& s = ctx.latest("surrogate");
     SurrogateModelOptions so;
     so.conservative = ctx.settings.boolean_or("conservative", false);
     so.kappa = ctx.settings.number_or("kappa", so.kappa);
+    Model m = surrogate_model_for(ctx.problem, s.dir / "model.json", so);
+    surrogate_problem = as_seen_by(ctx.problem, m, s.name);
+    m = bind_surrogate_model(std::move(m), *surrogate_problem);
     EvaluatorOptions eo;
     eo.threads = ctx.evaluator.threads();
-    surrogate_evaluator = std::make_unique<Evaluator>(surrogate_model_for(p, s.dir / "model.json", so), eo);
+    surrogate_evaluator = std::make_unique<Evaluator>(std::move(m), eo);
     on = fmt::format("surrogate '{}'{}", s.name, so.conservative ? fmt::format(" (conservative, kappa {:g})", so.kappa) : "");
   }
+  const Problem& p = surrogate_problem ? *surrogate_problem : ctx.problem;
   Evaluator& ev = surrogate_evaluator ? *surrogate_evaluator : ctx.evaluator;
   bo.on_iteration = [&ctx](const BoxIteration& it) {
     if (it.iteration % 10 == 0)
