@@ -134,6 +134,32 @@ search = false
   EXPECT_GE(verify["good"].get<double>() / verify["samples"].get<double>(), 0.97);
 }
 
+TEST(WorkflowBoxSteps, ABoxOnASurrogateThatMissesARequiredQoiIsRefused) {
+  solspace::test::TempDir tmp;
+  const auto problem = tmp.write("p.toml", crash_with(R"(
+[workflow]
+[[workflow.step]]
+kind = "sample"
+n = 100
+
+[[workflow.step]]
+kind = "surrogate"
+model = "gp"
+folds = 0
+qois = ["E_rem"]
+
+[[workflow.step]]
+kind = "box"
+on = "surrogate"
+)"));
+  const fs::path out = tmp / "out";
+  const auto r = run_cli({"run", problem.string(), "-o", out.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("does not predict 'a_max'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "03-box" / "box.json"));
+  EXPECT_TRUE(fs::exists(out / "02-surrogate" / "model.json"));  // what was done is kept
+}
+
 TEST(WorkflowBoxSteps, BadBoxSettingsAreInputErrorsNamingTheKey) {
   solspace::test::TempDir tmp;
   const std::vector<std::pair<std::string, std::string>> cases = {
