@@ -63,6 +63,19 @@ struct State {
   }
 };
 
+// One batch of designs classified against the ball, split into good and bad.
+struct Classified {
+  DesignArchive archive;
+  std::vector<std::size_t> good, bad;
+  Classified(const Matrix& x, double r, std::size_t d) : archive(d, 1) {
+    EvaluationBatch res;
+    ClassifiedBatch c;
+    classify_ball(x, r, res, c);
+    archive.add(x, res, c);
+    for (std::size_t i = 0; i < archive.size(); ++i) (archive.good(i) ? good : bad).push_back(i);
+  }
+};
+
 void ExploreIteration(benchmark::State& st) {
   const auto d = static_cast<std::size_t>(st.range(0));
   const auto n = static_cast<std::size_t>(st.range(1));
@@ -73,21 +86,16 @@ void ExploreIteration(benchmark::State& st) {
   for (auto _ : st) {
     const Box grown = grow_box(s.box, s.space, 0.02);
     const Matrix x = sample_box(SamplingMethod::sobol, grown, n, seed++);
-    EvaluationBatch res;
-    ClassifiedBatch c;
-    classify_ball(x, s.r, res, c);
-    DesignArchive current(d, 1);
-    current.add(x, res, c);
-    std::vector<std::size_t> good, bad;
-    for (std::size_t i = 0; i < current.size(); ++i) (current.good(i) ? good : bad).push_back(i);
-    Matrix bad_x = current.designs(bad);
+    const Classified current(x, s.r, d);
+    const auto& good = current.good;
+    Matrix bad_x = current.archive.designs(current.bad);
     // The remembered bad designs inside the grown box join the current ones.
     std::vector<std::size_t> old_bad;
     for (auto i : s.archive.inside(grown))
       if (!s.archive.good(i)) old_bad.push_back(i);
     Matrix all_bad(bad_x.rows() + static_cast<Eigen::Index>(old_bad.size()), static_cast<Eigen::Index>(d));
     all_bad << bad_x, s.archive.designs(old_bad);
-    const TrimResult t = trim_box(grown, current.designs(good), all_bad, trim);
+    const TrimResult t = trim_box(grown, current.archive.designs(good), all_bad, trim);
     benchmark::DoNotOptimize(t.box);
     benchmark::DoNotOptimize(adapt_growth_rate(0.02, good.size(), n, GrowthSettings{}));
     bad_total += static_cast<double>(all_bad.rows());
@@ -102,14 +110,9 @@ void TrimOnly(benchmark::State& st) {
   State s(d, n);
   const Box grown = grow_box(s.box, s.space, 0.02);
   const Matrix x = sample_box(SamplingMethod::sobol, grown, n, 7);
-  EvaluationBatch res;
-  ClassifiedBatch c;
-  classify_ball(x, s.r, res, c);
-  DesignArchive current(d, 1);
-  current.add(x, res, c);
-  std::vector<std::size_t> good, bad;
-  for (std::size_t i = 0; i < current.size(); ++i) (current.good(i) ? good : bad).push_back(i);
-  const Matrix g = current.designs(good), b = current.designs(bad);
+  const Classified current(x, s.r, d);
+  const auto &good = current.good, &bad = current.bad;
+  const Matrix g = current.archive.designs(good), b = current.archive.designs(bad);
   TrimSettings trim;
   trim.method = method;
   for (auto _ : st) benchmark::DoNotOptimize(trim_box(grown, g, b, trim).box);
