@@ -159,6 +159,8 @@ Json collect_report_data(const LoadedProblem& loaded, const fs::path& outdir, co
 fs::path write_report(const LoadedProblem& loaded, const fs::path& outdir, const ReportOptions& options) {
   const Json data = collect_report_data(loaded, outdir, options);
   const fs::path html = outdir / "report.html";
+  // The page's data on their own too: for scripts, and for readers without JavaScript.
+  write_json_file((outdir / "report-data.json").string(), data);
   write_file_atomically(html, render_html(data));
   return html;
 }

@@ -35,13 +35,13 @@ nlohmann::json manifest(const fs::path& dir) {
   return text.empty() ? nlohmann::json() : nlohmann::json::parse(text, nullptr, false);
 }
 
-// Every data file of a run, except the manifest and the report (which hold times).
+// Every data file of a run, except the manifest and the report and its data (which hold times).
 std::map<std::string, std::string> data_files(const fs::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const auto rel = fs::relative(e.path(), dir).string();
-    if (rel == "run.json" || rel == "report.html") continue;
+    if (rel == "run.json" || rel == "report.html" || rel == "report-data.json") continue;
     files[rel] = slurp(e.path());
   }
   return files;
