@@ -6,6 +6,7 @@
 //   verify-boxes  the same for several boxes, e.g. a box from a paper or a
 //                 previous release, side by side with the computed one.
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -194,10 +195,17 @@ StepResult run_box(StepContext& ctx) {
   }
   const Problem& p = surrogate_problem ? *surrogate_problem : ctx.problem;
   Evaluator& ev = surrogate_evaluator ? *surrogate_evaluator : ctx.evaluator;
-  bo.on_iteration = [&ctx](const BoxIteration& it) {
-    if (it.iteration % 10 == 0)
-      ctx.log(fmt::format("  iteration {} ({}): volume fraction {:.4g}, {} evaluations", it.iteration, to_string(it.phase),
-                          it.volume_fraction, it.evaluations));
+  // A progress line every 10 iterations: the budget is an upper bound on
+  // what is left, since the run may end early (certified, converged).
+  const std::size_t budget = bo.budget_for(p.dims());
+  const auto t0 = std::chrono::steady_clock::now();
+  bo.on_iteration = [&ctx, budget, t0](const BoxIteration& it) {
+    if (it.iteration % 10 != 0) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t left = budget > it.evaluations ? budget - it.evaluations : 0;
+    const double eta = it.evaluations ? s / static_cast<double>(it.evaluations) * static_cast<double>(left) : 0.0;
+    ctx.log(fmt::format("  iteration {} ({}): volume fraction {:.4g}; {} of at most {} evaluations, at most {:.0f} s left",
+                        it.iteration, to_string(it.phase), it.volume_fraction, it.evaluations, budget, eta));
   };
   const BoxResult r = BoxOptimizer(p, ev, bo).run(start);
 
