@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace solspace {
 
@@ -38,6 +41,12 @@ std::string ClassifiedBatch::violated_names(const Problem& problem, std::size_t 
 ClassifiedBatch classify(const Problem& problem, const EvaluationBatch& results) {
   const auto n = results.size();
   const auto nr = problem.requirements.size();
+  // A model whose outputs are not the problem's QoIs (a caller's wiring
+  // error) must not be read past its columns.
+  for (const auto& req : problem.requirements)
+    if (n > 0 && req.qoi_index >= static_cast<std::size_t>(results.values.cols()))
+      throw std::logic_error(fmt::format("classify: requirement {} reads QoI column {} ('{}'), but the model returns {} columns",
+                                         req.id, req.qoi_index, req.qoi, results.values.cols()));
   ClassifiedBatch c;
   c.margins.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(nr));
   c.classes.resize(n);
