@@ -204,7 +204,7 @@ StepResult run_box(StepContext& ctx) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::size_t left = budget > it.evaluations ? budget - it.evaluations : 0;
     const double eta = it.evaluations ? s / static_cast<double>(it.evaluations) * static_cast<double>(left) : 0.0;
-    ctx.log(fmt::format("  iteration {} ({}): volume fraction {:.4g}; {} of at most {} evaluations, at most {:.0f} s left",
+    ctx.log(fmt::format("  iteration {} ({}): volume fraction {:.4g}; {} of at most {} evaluations, up to about {:.0f} s left",
                         it.iteration, to_string(it.phase), it.volume_fraction, it.evaluations, budget, eta));
   };
   const BoxResult r = BoxOptimizer(p, ev, bo).run(start);
