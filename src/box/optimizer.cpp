@@ -399,8 +399,8 @@ bool Run::certify(BoxPhase phase) {
       for (std::size_t i = 0; i < d_; ++i) {
         const double w = box_.width(i);
         if (!(w > 0.0)) continue;
-        if (std::fabs(wc.design[i] - box_.upper(i)) <= kOnFaceTolerance * w) slope[i] = -1.0 / w, ++faces;
-        else if (std::fabs(wc.design[i] - box_.lower(i)) <= kOnFaceTolerance * w) slope[i] = 1.0 / w, ++faces;
+        if (std::fabs(wc.design[i] - box_.upper(i)) <= kInteriorTolerance * w) slope[i] = -1.0 / w, ++faces;
+        else if (std::fabs(wc.design[i] - box_.lower(i)) <= kInteriorTolerance * w) slope[i] = 1.0 / w, ++faces;
       }
       trimmed = trim_against_violation(box_, wc.design, -0.01 * static_cast<double>(std::max<std::size_t>(faces, 1)),
                                        slope, settings_, overshoot - 0.1);
