@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <boost/math/special_functions/erf.hpp>
 #include <fmt/format.h>
@@ -67,7 +68,13 @@ class Run {
   // Evaluations the current phase may still use; `held_back_` keeps the
   // refinement's searches from eating the final statement's sample.
   std::size_t left() const { return budget_ > used() + held_back_ ? budget_ - used() - held_back_ : 0; }
-  double volume_fraction(const Box& b) const { return b.volume_fraction(p_.design_space()); }
+  // Of the space the box may span: fixed variables (zero width) do not count.
+  double volume_fraction(const Box& b) const { return b.volume_fraction(space_); }
+  std::size_t free_dims() const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < d_; ++i) n += space_.width(i) > 0.0;
+    return n;
+  }
   // The geometric-mean edge relative to the design space, over the weighted free variables.
   double mean_log_edge(const Box& b) const {
     double s = 0.0, w = 0.0;
@@ -123,7 +130,7 @@ class Run {
     if (quick) {
       w.max_corners = std::min<std::size_t>(w.max_corners, 64);
       w.local_starts = std::min<std::size_t>(w.local_starts, 1);
-      w.local_evaluations = (w.local_evaluations ? w.local_evaluations : 20 * (d_ + 1)) / 2;
+      w.local_evaluations = std::max<std::size_t>(1, (w.local_evaluations ? w.local_evaluations : 20 * (free_dims() + 1)) / 2);
     }
     w.seed = derive_seed(o_.seed, kSearchStream + searches_);
     if (o_.refine) w.critical_designs = std::min<std::size_t>(d_, 8);
@@ -383,11 +390,12 @@ bool Run::certify(BoxPhase phase) {
     // failed design, no usable slope) by moving the point's faces in by about
     // 1 % of their width.
     std::optional<ViolationTrim> trimmed;
+    // (previous_margin is NaN after a failed design: no comparison, no escalation)
     if (iterations > 1 && !wc.failed && wc.worst_margin < previous_margin * (2.0 / 3.0))
       overshoot = std::min(2.0 * overshoot + 0.1, 12.8);
     else
       overshoot = std::max(0.1, 0.5 * overshoot);
-    previous_margin = wc.failed ? 0.0 : wc.worst_margin;
+    previous_margin = wc.failed ? std::numeric_limits<double>::quiet_NaN() : wc.worst_margin;
     if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size() && left() >= d_) {
       auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
       trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_, overshoot);

@@ -52,11 +52,12 @@ StartResult find_start_design(const Problem& problem, Evaluator& evaluator, cons
 
   // 2. A space-filling sample: its best good design. Where good designs are
   // rare (a few per cent of the space, as in the rammer), the first sample
-  // may hold none; it then doubles, up to a tenth of the budget, before the
+  // may hold none; it then doubles, up to half the start's budget (an eighth
+  // of the box's: the optimiser gives the start a quarter), before the
   // local searches: a sampled good design with the largest margin is a better
   // start than a local search's design, which may end barely inside.
   const std::size_t n0 = std::min(options.samples ? options.samples : std::max<std::size_t>(32, 8 * (d + 1)), budget - used);
-  const std::size_t sample_cap = std::max(n0, budget / 10);
+  const std::size_t sample_cap = std::max(n0, budget / 2);
   const std::size_t first = archive.size();
   std::size_t n = 0, best = ref_index;
   for (std::size_t round = 0, batch = n0; batch > 0; ++round) {

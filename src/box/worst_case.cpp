@@ -380,7 +380,11 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
       return v[0];
     };
     for (const auto& z0 : starts) {
-      if (s.remaining() == 0 || s.result().failed) break;
+      if (s.result().failed) break;
+      // A search the budget cuts short (or skips) is not a full search: a
+      // clean result then does not certify.
+      if (s.remaining() < per_search) s.result().budget_exhausted = true;
+      if (s.remaining() == 0) break;
       ++s.result().local_searches;
       detail::minimise_in_unit_cube(lp, z0, options.local_optimizer, std::min(per_search, s.remaining()),
                                     options.tolerance);

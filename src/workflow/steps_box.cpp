@@ -62,6 +62,13 @@ std::map<std::string, double> fixed_variables(const TomlReader& s, const Problem
   return out;
 }
 
+// A probability setting strictly between 0 and 1.
+double unit_interval(const TomlReader& s, const char* key, double fallback) {
+  const double v = s.number_or(key, fallback);
+  if (!(v > 0.0 && v < 1.0)) s.fail(key, fmt::format("must lie strictly between 0 and 1, not {}", v));
+  return v;
+}
+
 BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
   BoxOptions o;
   const std::string mode = s.string_or("mode", "certified");
@@ -79,11 +86,24 @@ BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
   };
   o.max_evaluations = count("budget");
   o.samples_per_iteration = count("samples_per_iteration");
-  o.target_purity = s.number_or("target_purity", o.target_purity);
-  o.confidence = s.number_or("confidence", o.confidence);
+  o.target_purity = unit_interval(s, "target_purity", o.target_purity);
+  o.confidence = unit_interval(s, "confidence", o.confidence);
   o.fixed = fixed_variables(s, p);
   o.min_widths = variable_table(s, "min_width", p);
   o.weights = variable_table(s, "weight", p);
+  for (const auto& [name, v] : o.fixed) {
+    const Variable& var = p.variables[*p.variable_index(name)];
+    if (!(v >= var.lower && v <= var.upper))
+      s.fail("fix", fmt::format("'{}' = {} lies outside its range [{}, {}]", name, v, var.lower, var.upper));
+  }
+  for (const auto& [name, v] : o.min_widths) {
+    const Variable& var = p.variables[*p.variable_index(name)];
+    if (!(v >= 0.0 && v <= var.upper - var.lower))
+      s.fail("min_width", fmt::format("'{}' = {} must lie in [0, {}] (the width of its range)", name, v, var.upper - var.lower));
+    if (o.fixed.count(name)) s.fail("min_width", fmt::format("'{}' is fixed and cannot have a minimum width", name));
+  }
+  for (const auto& [name, v] : o.weights)
+    if (!(v >= 0.0)) s.fail("weight", fmt::format("'{}' = {} must be >= 0", name, v));
   std::string why;
   if (!o.IsValid(&why)) s.fail("mode", why);
   if (s.has("space_samples") && s.integer("space_samples") < 0) s.fail("space_samples", "must be >= 0 (0: skip)");
@@ -91,6 +111,7 @@ BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
   if (on != "model" && on != "surrogate") s.fail("on", fmt::format("unknown value '{}'; choose model or surrogate", on));
   if (on == "model" && (s.has("conservative") || s.has("kappa")))
     s.fail(s.has("conservative") ? "conservative" : "kappa", "applies only with on = \"surrogate\"");
+  if (s.has("kappa") && !s.boolean_or("conservative", false)) s.fail("kappa", "is only used with conservative = true");
   if (const auto kappa = s.optional_number("kappa"); kappa && !(*kappa > 0.0)) s.fail("kappa", "must be > 0");
   return o;
 }
@@ -108,7 +129,11 @@ void check_box_name(const TomlReader& s, const char* key, const std::string& nam
                     const std::vector<std::string>& earlier) {
   if (name == "computed") {
     require_earlier(s, earlier, "box", "'computed' is the box of an earlier box step");
-  } else if (!p.find_box(name) && std::filesystem::path(name).extension() != ".json") {
+  } else if (!p.find_box(name) && std::filesystem::path(name).extension() == ".json") {
+    const std::filesystem::path f(name);
+    const auto path = f.is_absolute() || p.source.empty() ? f : p.source.parent_path() / f;
+    if (!std::filesystem::exists(path)) s.fail(key, fmt::format("box file {} does not exist", path.string()));
+  } else if (!p.find_box(name)) {
     std::string known;
     for (const auto& b : p.boxes) known += (known.empty() ? "" : ", ") + b.name;
     s.fail(key, fmt::format("unknown box '{}'; name a [box.NAME] of the problem ({}), 'computed' or a box file (.json)", name,
@@ -125,8 +150,8 @@ VerifyOptions read_verify_options(const TomlReader& s) {
   const auto m = sampling_method_from_string(method);
   if (!m) s.fail("method", fmt::format("unknown sampling method '{}'", method));
   o.method = *m;
-  o.target_purity = s.number_or("target_purity", o.target_purity);
-  o.confidence = s.number_or("confidence", o.confidence);
+  o.target_purity = unit_interval(s, "target_purity", o.target_purity);
+  o.confidence = unit_interval(s, "confidence", o.confidence);
   o.worst_case_search = s.boolean_or("search", true);
   const auto space = s.integer_or("space_samples", 0);
   if (space < 0) s.fail("space_samples", "must be >= 0 (0: skip)");
@@ -208,6 +233,8 @@ StepResult run_box(StepContext& ctx) {
                         it.iteration, to_string(it.phase), it.volume_fraction, it.evaluations, budget, eta));
   };
   const BoxResult r = BoxOptimizer(p, ev, bo).run(start);
+  if (!r.start.found)  // no box to write: later steps would build on a zero-width box at a bad design
+    throw RuntimeError(fmt::format("no solution box: {} ({})", r.message, r.start.detail));
 
   std::optional<RetainedSpace> retained;
   const auto space = static_cast<std::size_t>(ctx.settings.integer_or("space_samples", 2000));
@@ -246,12 +273,14 @@ Json verify_one(StepContext& ctx, const std::string& name, const VerifyOptions& 
   const Verification v = verify_box(ctx.problem, ctx.evaluator, resolve_box(ctx, name), o);
   ctx.log(statement_line(fmt::format("box '{}'", name), v));
   Json j = {{"name", name}};
+  if (name == "computed") j["box_step"] = ctx.latest("box").name;
   j.update(verification_json(ctx.problem, v));
+  j.erase("seconds");  // a timing: run.json has the step's wall time; the data file stays reproducible
   return j;
 }
 
 Json verification_brief(const Json& v) {
-  return {{"name", v["name"]},       {"samples", v["samples"]},        {"good", v["good"]},
+  return {{"name", v["name"]},       {"box_step", v.value("box_step", "")}, {"samples", v["samples"]}, {"good", v["good"]},
           {"lower_bound", v["lower_bound"]}, {"violates", v["violates"]}, {"worst_margin", v["worst_case"]["worst_margin"]}};
 }
 
@@ -324,7 +353,9 @@ StepKind verify_boxes_step() {
           [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
             read_verify_options(s);
             const auto names = boxes_to_verify(s, lp.problem);
-            if (names.empty()) s.fail("boxes", "no box to verify: the problem has no [box.NAME]; list boxes here");
+            if (names.empty())
+              s.fail("boxes", s.has("boxes") ? "is empty: list the boxes to verify"
+                                             : "no box to verify: the problem has no [box.NAME]; list boxes here");
             for (const auto& n : names) check_box_name(s, "boxes", n, lp.problem, earlier);
           },
           run_verify_boxes};

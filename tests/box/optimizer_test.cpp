@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "analytic.hpp"
+#include "solspace/box/archive.hpp"
 #include "solspace/box/optimizer.hpp"
+#include "solspace/box/start.hpp"
 #include "solspace/box/verify.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/problem/load.hpp"
@@ -173,7 +175,9 @@ scale = 0.06
   const LoadedProblem lp = load_problem_from_string(toml, "tiny.toml");
   Evaluator ev(lp.model, threads(1));
   const BoxResult r = optimize_box(lp.problem, ev, BoxOptions{});
-  EXPECT_EQ(r.start.method, "local search");
+  // 0.09 % of the space: the doubled space-filling sample (up to 750 designs
+  // here) or the local searches find it.
+  EXPECT_TRUE(r.start.method == "local search" || r.start.method == "space-filling sample") << r.start.method;
   EXPECT_GE(r.start.worst_margin, 0.0);
   EXPECT_TRUE(r.certified) << r.message;
   // The largest cube in a ball of radius 0.06 has half-width 0.06 / sqrt(3).
@@ -279,4 +283,44 @@ TEST(BoxOptimizer, HistoryAndSummaryDescribeTheRun) {
   EXPECT_NE(full.find("explore"), std::string::npos) << full;
   EXPECT_NE(full.find("no violation found"), std::string::npos) << full;
   EXPECT_EQ(r.result.summary.evaluations, r.result.evaluations);
+}
+
+TEST(BoxOptimizer, LocalSearchFindsAStartWhereSamplingCannot) {
+  // A ball of radius 0.02 (3.4e-5 of the space) and a start budget of 300:
+  // the sample (at most 150 designs) almost surely misses it, the local
+  // maximisations of the margin from the best sampled designs find it.
+  const LoadedProblem lp = load_problem_from_string(R"toml([problem]
+name = "needle"
+[model]
+type = "expression"
+[[variable]]
+name = "x"
+lower = 0
+upper = 1
+reference = 0
+[[variable]]
+name = "y"
+lower = 0
+upper = 1
+reference = 0
+[[variable]]
+name = "z"
+lower = 0
+upper = 1
+reference = 0
+[[qoi]]
+name = "dist"
+expression = "sqrt((x - 0.8)^2 + (y - 0.2)^2 + (z - 0.7)^2)"
+[[requirement]]
+qoi = "dist"
+max = 0.02
+scale = 0.02
+)toml", "needle.toml");
+  Evaluator ev(lp.model, threads(1));
+  DesignArchive archive(3, 1);
+  const StartResult r = find_start_design(lp.problem, ev, lp.problem.design_space(), lp.problem.reference(), StartOptions{}, archive, 300);
+  ASSERT_TRUE(r.found) << r.detail;
+  EXPECT_EQ(r.method, "local search");
+  EXPECT_GE(r.worst_margin, 0.0);
+  EXPECT_LE(r.evaluations, 300u);
 }

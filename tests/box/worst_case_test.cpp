@@ -155,3 +155,19 @@ TEST(WorstCase, SlopeByForwardDifferences) {
   const auto g = margin_slope(lp.problem, ev, box, x, margins, 0);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(g[i], -(x[i] - c[i]) / dist, 2e-3) << i;
 }
+
+TEST(WorstCase, ASearchTheBudgetCutsShortSaysSo) {
+  // The bump's worst point (0.37, 0.61) lies inside the box, away from the
+  // corners: only the local searches find it. With a budget that covers the
+  // seeds and a little more, the clean-looking result must say that the
+  // budget cut the search short (so that it certifies nothing).
+  const LoadedProblem lp = load_problem_from_string(bump_problem({0.37, 0.61}), "bump.toml");
+  Evaluator ev(lp.model, threads(1));
+  const Box box({0.0, 0.0}, {1.0, 1.0});
+  const WorstCaseResult full = find_worst_case(lp.problem, ev, box, WorstCaseOptions{});
+  EXPECT_FALSE(full.budget_exhausted);
+  const std::size_t seeds = full.seeds;
+  const WorstCaseResult cut = find_worst_case(lp.problem, ev, box, WorstCaseOptions{}, nullptr, nullptr, seeds + 5);
+  EXPECT_TRUE(cut.budget_exhausted);
+  EXPECT_LE(cut.evaluations, seeds + 5);
+}

@@ -71,7 +71,7 @@ designs = ["box-centre"]
                       (v["F2"]["upper"].get<double>() - v["F2"]["lower"].get<double>()) / 1e6;  // kN^2
   EXPECT_GE(area, 0.95 * 222.2 * 111.1);
   EXPECT_LE(area, 1.001 * 222.2 * 111.1);  // no fully good box is larger
-  EXPECT_LE(box["evaluations"].get<int>(), 5000);
+  EXPECT_LE(box["evaluations"].get<int>(), 4000);  // typically about 2,000 (issue: at most 5,000)
   EXPECT_TRUE(fs::exists(out / "01-box" / "requirements.csv"));
 
   const auto verify = json_file(out / "02-verify" / "verify.json");
@@ -109,6 +109,7 @@ n = 300
 kind = "surrogate"
 model = "gp"
 folds = 0
+qois = ["order", "a_max", "E_rem"]   # not the problem's order: the box must map them by name
 
 [[workflow.step]]
 kind = "box"
@@ -171,6 +172,10 @@ TEST(WorkflowBoxSteps, BadBoxSettingsAreInputErrorsNamingTheKey) {
       {"[[workflow.step]]\nkind = \"verify\"\nbox = \"nonesuch\"\n", "unknown box 'nonesuch'"},
       {"[[workflow.step]]\nkind = \"verify-boxes\"\nboxes = [\"analytic\", \"other\"]\n", "unknown box 'other'"},
       {"[[workflow.step]]\nkind = \"verify\"\nbox = \"analytic\"\nsamples = 0\n", "must be at least 1"},
+      {"[[workflow.step]]\nkind = \"box\"\ntarget_purity = 1.5\n", "target_purity: must lie strictly between 0 and 1"},
+      {"[[workflow.step]]\nkind = \"box\"\nfix = { F1 = 2e6 }\n", "lies outside its range"},
+      {"[[workflow.step]]\nkind = \"verify\"\nbox = \"missing.json\"\n", "does not exist"},
+      {"[[workflow.step]]\nkind = \"verify-boxes\"\nboxes = []\n", "is empty"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto p = tmp.write("bad" + std::to_string(i) + ".toml", crash_with("[workflow]\n" + cases[i].first));

@@ -302,10 +302,17 @@
       xaxis: { title: { text: "iteration" } }, yaxis: { title: { text: "volume fraction" }, type: "log", exponentformat: "power" },
       yaxis2: { title: { text: "good fraction of the iteration's samples" }, overlaying: "y", side: "right", range: [0, 1.05] },
       margin: { l: 70, r: 80, t: 36, b: 56 } }, "wide")];
-    content.push(boxStatement(boxFile, "Box computation"));
-    for (const v of stepsOf("verify")) {
+    content.push(boxStatement(boxFile, `Box computation (step '${boxStep.name}')`));
+    // Each verification under the box it checked: the drawn box's first,
+    // then those of other box steps or given boxes, named.
+    const verifications = stepsOf("verify").filter(v => v.files["verify.json"]);
+    const ofDrawn = v => v.files["verify.json"].box_step === boxStep.name;
+    for (const v of verifications.filter(ofDrawn))
+      content.push(verificationStatement(v.files["verify.json"], "Independent verification of this box"));
+    for (const v of verifications.filter(v => !ofDrawn(v))) {
       const f = v.files["verify.json"];
-      if (f) content.push(verificationStatement(f, "Independent verification of the computed box"));
+      content.push(verificationStatement(f, `Verification '${v.name}' of ` +
+        (f.box_step ? `the box of step '${f.box_step}' (not drawn)` : `box '${f.name}'`)));
     }
     main.appendChild(section("box", "Solution box: computation and verification", ...content));
   }
