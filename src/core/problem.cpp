@@ -14,10 +14,11 @@ double Requirement::margin(double value) const {
   return m / scale;
 }
 
+// Six significant digits: the text is for people; files carry the exact bounds.
 std::string Requirement::describe() const {
-  if (min && max) return fmt::format("{} <= {} <= {}", *min, qoi, *max);
-  if (max) return fmt::format("{} <= {}", qoi, *max);
-  if (min) return fmt::format("{} >= {}", qoi, *min);
+  if (min && max) return fmt::format("{:.6g} <= {} <= {:.6g}", *min, qoi, *max);
+  if (max) return fmt::format("{} <= {:.6g}", qoi, *max);
+  if (min) return fmt::format("{} >= {:.6g}", qoi, *min);
   return qoi;
 }
 

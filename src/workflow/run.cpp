@@ -51,6 +51,26 @@ std::string now_iso() {
   return buf;
 }
 
+// The contents of every existing file that a string in `table` names,
+// relative to `base` (nested tables and arrays included): a model's
+// parameter file, a box file, a component problem. Editing such a file then
+// invalidates what was computed from it.
+void append_named_files(const toml::node& node, const fs::path& base, const std::string& key, std::ostream& out) {
+  if (const auto* t = node.as_table()) {
+    for (const auto& [k, v] : *t) append_named_files(v, base, key + "." + std::string(k.str()), out);
+  } else if (const auto* a = node.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) append_named_files(*a->get(i), base, fmt::format("{}[{}]", key, i), out);
+  } else if (const auto* str = node.as_string()) {
+    std::error_code ec;
+    const fs::path f = base / str->get();
+    if (fs::is_regular_file(f, ec)) out << "\n[file " << key << "]\n" << read_file(f);
+  }
+}
+
+fs::path problem_folder(const Problem& p) {
+  return p.source.has_parent_path() ? p.source.parent_path() : fs::path(".");
+}
+
 // What every step's results depend on: the problem without its [workflow]
 // section, plus the contents of files the [model] table names (a parameter
 // file, a surrogate, a script). Editing one step's settings then reruns only
@@ -60,15 +80,15 @@ std::string problem_fingerprint(const Problem& p) {
   root.erase("workflow");
   std::ostringstream ss;
   ss << root;
-  const fs::path base = p.source.has_parent_path() ? p.source.parent_path() : fs::path(".");
-  if (const toml::table* model = root["model"].as_table()) {
-    for (const auto& [key, value] : *model) {
-      if (!value.is_string()) continue;
-      std::error_code ec;
-      const fs::path f = base / value.as_string()->get();
-      if (fs::is_regular_file(f, ec)) ss << "\n[file " << key.str() << "]\n" << read_file(f);
-    }
-  }
+  if (const toml::table* model = root["model"].as_table()) append_named_files(*model, problem_folder(p), "model", ss);
+  return ss.str();
+}
+
+// A step's own inputs: its settings and the files they name.
+std::string step_fingerprint(const StepSpec& s, const Problem& p) {
+  std::ostringstream ss;
+  ss << s.settings_text;
+  if (s.settings) append_named_files(*s.settings, problem_folder(p), "step", ss);
   return ss.str();
 }
 
@@ -119,7 +139,7 @@ RunSummary run_workflow(const LoadedProblem& loaded, const RunOptions& options) 
   for (std::size_t i = 0; i < spec.steps.size(); ++i) {
     const StepSpec& s = spec.steps[i];
     const StepKind& kind = *find_step_kind(s.kind);
-    chain = fnv1a(s.settings_text, fnv1a(s.kind + "/" + s.name, chain));
+    chain = fnv1a(step_fingerprint(s, problem), fnv1a(s.kind + "/" + s.name, chain));
     const std::string folder = fmt::format("{:02}-{}", i + 1, s.name);
     const fs::path dir = outdir / folder;
 

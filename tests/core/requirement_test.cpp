@@ -32,6 +32,16 @@ TEST(Requirement, TwoSidedMarginIsTheCloserLimit) {
   EXPECT_EQ(r.describe(), "2 <= x <= 6");
 }
 
+TEST(Requirement, DescriptionRoundsToSixDigitsButTheBoundStaysExact) {
+  Requirement r;
+  r.qoi = "c_x";
+  r.min = 0.5480052053541622;
+  r.max = 0.826849006836158;
+  EXPECT_EQ(r.describe(), "0.548005 <= c_x <= 0.826849");
+  EXPECT_TRUE(r.holds(0.5480052053541622));
+  EXPECT_FALSE(r.holds(0.5480052));
+}
+
 TEST(Requirement, NaNNeverHolds) {
   Requirement r;
   r.max = 1.0;

@@ -143,6 +143,59 @@ TEST(Workflow, ResumeRerunsAChangedStepAndEverythingAfterIt) {
   for (const auto& s : m["steps"]) EXPECT_EQ(s["status"], "done") << s["name"];
 }
 
+TEST(Workflow, ResumeRerunsAStepWhoseNamedFileWasEdited) {
+  solspace::test::TempDir tmp;
+  const auto problem = tmp.write("p.toml", R"(
+[problem]
+name = "verify a box from a file"
+[model]
+type = "expression"
+[[variable]]
+name = "x"
+lower = 0
+upper = 1
+[[variable]]
+name = "y"
+lower = 0
+upper = 1
+[[qoi]]
+name = "s"
+expression = "x + y"
+[[requirement]]
+qoi = "s"
+max = 1.0
+[workflow]
+[[workflow.step]]
+kind = "evaluate"
+[[workflow.step]]
+kind = "verify"
+box = "box.json"
+samples = 50
+search = false
+)");
+  const std::string good = R"({"variables": {"x": {"lower": 0, "upper": 0.4}, "y": {"lower": 0, "upper": 0.4}}})";
+  const std::string bad = R"({"variables": {"x": {"lower": 0, "upper": 0.9}, "y": {"lower": 0, "upper": 0.9}}})";
+  tmp.write("box.json", good);
+  const auto out = (tmp / "out").string();
+  ASSERT_EQ(run_cli({"run", problem.string(), "-o", out}).exit_code, 0);
+  const auto first = slurp(fs::path(out) / "02-verify" / "verify.json");
+
+  // Same box file: everything is reused.
+  auto r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto m = manifest(out);
+  EXPECT_EQ(m["steps"][1]["status"], "reused");
+
+  // An edited box file reruns the step that reads it, not the one before.
+  tmp.write("box.json", bad);
+  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  m = manifest(out);
+  EXPECT_EQ(m["steps"][0]["status"], "reused");
+  EXPECT_EQ(m["steps"][1]["status"], "done");
+  EXPECT_NE(slurp(fs::path(out) / "02-verify" / "verify.json"), first);
+}
+
 TEST(Workflow, FailedEvaluationsAreRecordedAndAMissingFileRerunsItsStep) {
   solspace::test::TempDir tmp;
   const auto problem = tmp.write("p.toml", R"(
