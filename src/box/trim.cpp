@@ -266,10 +266,14 @@ std::optional<ViolationTrim> trim_against_violation(const Box& box, std::span<co
     // Within kInteriorTolerance of a face counts as on it: the local search
     // stops near faces, and a cut that close would exclude nothing.
     const double tol = kInteriorTolerance * w;
+    // A face that, snapped to the point, leaves no more than the minimum
+    // width cannot move (and std::clamp below needs min_width <= width).
     if (std::fabs(x[i] - box.upper(i)) <= tol && -gradient[i] > 0.0) {
+      if (std::max(x[i], box.lower(i)) - box.lower(i) <= s.min_width(i)) continue;
       faces.push_back({i, true, -gradient[i]});
       snapped.set_upper(i, std::max(x[i], box.lower(i)));
     } else if (std::fabs(x[i] - box.lower(i)) <= tol && gradient[i] > 0.0) {
+      if (box.upper(i) - std::min(x[i], box.upper(i)) <= s.min_width(i)) continue;
       faces.push_back({i, false, gradient[i]});
       snapped.set_lower(i, std::min(x[i], box.upper(i)));
     }

@@ -194,6 +194,24 @@ TEST(Trim, SlopeTrimMeetsItsLinearTargetAndSharesTheShrinkOptimally) {
   EXPECT_DOUBLE_EQ(t->box.lower(0), 0.0);
 }
 
+TEST(Trim, SlopeTrimRespectsAMinimumWidthNearAFace) {
+  // The point lies within 1 % of x's upper face, but snapping that face to it
+  // would leave x narrower than its minimum width: only y may move, and the
+  // result keeps x's minimum width and still excludes the point's violation.
+  const Box box({0, 0}, {10, 10});
+  TrimSettings s;
+  s.min_widths = {9.95, 0.0};
+  const std::vector<double> point{9.93, 9.99};
+  const std::vector<double> slope{-0.1, -0.1};  // margin falls toward both upper faces
+  const auto t = trim_against_violation(box, point, -0.2, slope, s, 0.1);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_GE(t->box.width(0), 9.95);
+  EXPECT_LT(t->box.upper(1), point[1]);
+  // Linearised margin at the new corner (x at its upper face, y at the cut) is positive.
+  const double corner = -0.2 - 0.1 * (t->box.upper(0) - point[0]) - 0.1 * (t->box.upper(1) - point[1]);
+  EXPECT_GT(corner, 0.0);
+}
+
 TEST(Trim, SlopeTrimCutsThroughAnInteriorViolation) {
   // A violation strictly inside the box (zero slope there): one face moves
   // past it by 1 % of the width, in the variable and on the side that keep
