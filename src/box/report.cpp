@@ -48,14 +48,16 @@ json worst_case_json(const Problem& p, const WorstCaseResult& w) {
 }
 
 json retained_json(const RetainedSpace& r) {
-  return json{{"share", number(r.share)},
-              {"direct_share", number(r.direct_share)},
-              {"space_samples", r.space_samples},
-              {"space_good", r.space_good},
-              {"space_good_inside", r.space_good_inside},
-              {"space_good_fraction", number(r.space_good_fraction)},
-              {"box_good_fraction", number(r.box_good_fraction)},
-              {"evaluations", r.evaluations}};
+  json j{{"share", number(r.share)},
+         {"direct_share", number(r.direct_share)},
+         {"space_samples", r.space_samples},
+         {"space_good", r.space_good},
+         {"space_good_inside", r.space_good_inside},
+         {"space_good_fraction", number(r.space_good_fraction)},
+         {"box_good_fraction", number(r.box_good_fraction)},
+         {"evaluations", r.evaluations}};
+  if (!r.fixed_variables.empty()) j["fixed_variables"] = r.fixed_variables;
+  return j;
 }
 
 json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const RetainedSpace* retained) {

@@ -11,7 +11,15 @@ RetainedSpace estimate_retained_space(const Problem& problem, Evaluator& evaluat
                                       double box_good_fraction, std::size_t samples, std::uint64_t seed,
                                       SamplingMethod method) {
   RetainedSpace r;
-  const Box space = problem.design_space();
+  // A variable the box holds at one value is fixed: the share is then of the
+  // good designs in the slice of the design space at that value, since no
+  // sample of the whole space would land on it.
+  Box space = problem.design_space();
+  for (std::size_t i = 0; i < space.dims(); ++i)
+    if (box.width(i) == 0.0 && space.width(i) > 0.0) {
+      space.set(i, box.lower(i), box.lower(i));
+      r.fixed_variables.push_back(problem.variables[i].name);
+    }
   r.space_samples = samples;
   r.box_good_fraction = box_good_fraction;
   r.volume_fraction = box.volume_fraction(space);

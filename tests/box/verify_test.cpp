@@ -91,6 +91,20 @@ TEST(Verify, ABadCornerIsFoundEvenWhenTheSampleMissesIt) {
   EXPECT_NEAR(v.worst_case.design[1], 516.72e3, 1e-6);
 }
 
+TEST(Verify, RetainedSpaceOfABoxWithAFixedVariableIsMeasuredInItsSlice) {
+  // F1 fixed at 450 kN: the good F2 are [max(811.2 - 450, 450), 627.84] kN,
+  // 177.84 kN long; the box keeps F2 in [500, 600] kN, a share of 100 / 177.84.
+  const LoadedProblem lp = load_problem(example("crash2d"));
+  Evaluator ev(lp.model, threads(1));
+  const Box box({450e3, 500e3}, {450e3, 600e3});
+  const RetainedSpace rs = estimate_retained_space(lp.problem, ev, box, 1.0, 4000, 5);
+  const double truth = 100.0 / 177.84;
+  EXPECT_NEAR(rs.share, truth, 0.01);
+  EXPECT_NEAR(rs.direct_share, truth, 0.01);
+  ASSERT_EQ(rs.fixed_variables.size(), 1U);
+  EXPECT_EQ(rs.fixed_variables[0], "F1");
+}
+
 TEST(BoxFile, WrittenFieldsReadBack) {
   const LoadedProblem lp = load_problem(example("crash2d"));
   Evaluator ev(lp.model, threads(1));

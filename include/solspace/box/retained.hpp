@@ -9,8 +9,11 @@
 // the design space's good fraction from its own sample (Sobol). A direct
 // count (good space samples inside the box / good space samples) is reported
 // beside it as a cross-check for boxes large enough to hold space samples.
+// Variables the box fixes (zero width) are fixed in the space sample too.
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "solspace/core/box.hpp"
 #include "solspace/core/problem.hpp"
@@ -29,6 +32,7 @@ struct RetainedSpace {
   double share = 0.0;                  // the ratio estimate; NaN when no space sample is good
   double direct_share = 0.0;           // space_good_inside / space_good; NaN when no space sample is good
   std::size_t evaluations = 0;
+  std::vector<std::string> fixed_variables;  // held at the box's value in the space sample too
 };
 
 // `box_good_fraction`: the good fraction of a uniform sample in the box (the
