@@ -23,6 +23,35 @@ struct BoxRun {
   BoxResult result;
 };
 
+// A small good ball around (0.8, 0.2, 0.7) in [0,1]^3, with the reference
+// (0, 0, 0) far outside it.
+LoadedProblem ball_in_unit_cube(const std::string& name, double radius) {
+  std::string toml = "[problem]\nname = \"" + name + "\"\n[model]\ntype = \"expression\"\n";
+  toml += R"toml([[variable]]
+name = "x"
+lower = 0
+upper = 1
+reference = 0
+[[variable]]
+name = "y"
+lower = 0
+upper = 1
+reference = 0
+[[variable]]
+name = "z"
+lower = 0
+upper = 1
+reference = 0
+[[qoi]]
+name = "dist"
+expression = "sqrt((x - 0.8)^2 + (y - 0.2)^2 + (z - 0.7)^2)"
+[[requirement]]
+qoi = "dist"
+)toml";
+  toml += "max = " + std::to_string(radius) + "\nscale = " + std::to_string(radius) + "\n";
+  return load_problem_from_string(toml, name + ".toml");
+}
+
 BoxRun run_box(const std::string& name, BoxOptions o, unsigned thread_count = 1) {
   BoxRun r{load_problem(example(name)), {}};
   Evaluator ev(r.lp.model, threads(thread_count));
@@ -145,34 +174,7 @@ TEST(BoxOptimizer, StartSearchFindsATinyGoodRegionFromABadReference) {
   // A ball of radius 0.06 around (0.8, 0.2, 0.7) in [0,1]^3 (0.09 % of the
   // space); the reference (0, 0, 0) is far outside it. The space-filling
   // sample holds no good design, so local searches of the margin find one.
-  const std::string toml = R"toml([problem]
-name = "tiny"
-[model]
-type = "expression"
-[[variable]]
-name = "x"
-lower = 0
-upper = 1
-reference = 0
-[[variable]]
-name = "y"
-lower = 0
-upper = 1
-reference = 0
-[[variable]]
-name = "z"
-lower = 0
-upper = 1
-reference = 0
-[[qoi]]
-name = "dist"
-expression = "sqrt((x - 0.8)^2 + (y - 0.2)^2 + (z - 0.7)^2)"
-[[requirement]]
-qoi = "dist"
-max = 0.06
-scale = 0.06
-)toml";
-  const LoadedProblem lp = load_problem_from_string(toml, "tiny.toml");
+  const LoadedProblem lp = ball_in_unit_cube("tiny", 0.06);
   Evaluator ev(lp.model, threads(1));
   const BoxResult r = optimize_box(lp.problem, ev, BoxOptions{});
   // 0.09 % of the space: the doubled space-filling sample (up to 750 designs
@@ -289,33 +291,7 @@ TEST(BoxOptimizer, LocalSearchFindsAStartWhereSamplingCannot) {
   // A ball of radius 0.02 (3.4e-5 of the space) and a start budget of 300:
   // the sample (at most 150 designs) almost surely misses it, the local
   // maximisations of the margin from the best sampled designs find it.
-  const LoadedProblem lp = load_problem_from_string(R"toml([problem]
-name = "needle"
-[model]
-type = "expression"
-[[variable]]
-name = "x"
-lower = 0
-upper = 1
-reference = 0
-[[variable]]
-name = "y"
-lower = 0
-upper = 1
-reference = 0
-[[variable]]
-name = "z"
-lower = 0
-upper = 1
-reference = 0
-[[qoi]]
-name = "dist"
-expression = "sqrt((x - 0.8)^2 + (y - 0.2)^2 + (z - 0.7)^2)"
-[[requirement]]
-qoi = "dist"
-max = 0.02
-scale = 0.02
-)toml", "needle.toml");
+  const LoadedProblem lp = ball_in_unit_cube("needle", 0.02);
   Evaluator ev(lp.model, threads(1));
   DesignArchive archive(3, 1);
   const StartResult r = find_start_design(lp.problem, ev, lp.problem.design_space(), lp.problem.reference(), StartOptions{}, archive, 300);
