@@ -51,10 +51,11 @@ std::string now_iso() {
   return buf;
 }
 
-// The contents of every existing file that a string in `table` names,
+// The contents of every existing file that a string in `node` names,
 // relative to `base` (nested tables and arrays included): a model's
 // parameter file, a box file, a component problem. Editing such a file then
-// invalidates what was computed from it.
+// invalidates what was computed from it. Strings that name no file (a kind,
+// a mode) add nothing.
 void append_named_files(const toml::node& node, const fs::path& base, const std::string& key, std::ostream& out) {
   if (const auto* t = node.as_table()) {
     for (const auto& [k, v] : *t) append_named_files(v, base, key + "." + std::string(k.str()), out);
