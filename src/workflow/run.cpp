@@ -54,17 +54,40 @@ std::string now_iso() {
 // The contents of every existing file that a string in `node` names,
 // relative to `base` (nested tables and arrays included): a model's
 // parameter file, a box file, a component problem. Editing such a file then
-// invalidates what was computed from it. Strings that name no file (a kind,
-// a mode) add nothing.
-void append_named_files(const toml::node& node, const fs::path& base, const std::string& key, std::ostream& out) {
+// invalidates what was computed from it. A named TOML file's own [model]
+// files count too (a component problem's parameter file), a few levels deep,
+// and so do the words of a command line that name files (its script).
+// Strings that name no file (a kind, a mode) add nothing.
+void append_named_files(const toml::node& node, const fs::path& base, const std::string& key, std::ostream& out,
+                        int depth = 0) {
   if (const auto* t = node.as_table()) {
-    for (const auto& [k, v] : *t) append_named_files(v, base, key + "." + std::string(k.str()), out);
+    for (const auto& [k, v] : *t) append_named_files(v, base, key + "." + std::string(k.str()), out, depth);
   } else if (const auto* a = node.as_array()) {
-    for (std::size_t i = 0; i < a->size(); ++i) append_named_files(*a->get(i), base, fmt::format("{}[{}]", key, i), out);
+    for (std::size_t i = 0; i < a->size(); ++i)
+      append_named_files(*a->get(i), base, fmt::format("{}[{}]", key, i), out, depth);
   } else if (const auto* str = node.as_string()) {
     std::error_code ec;
     const fs::path f = base / str->get();
-    if (fs::is_regular_file(f, ec)) out << "\n[file " << key << "]\n" << read_file(f);
+    if (!fs::is_regular_file(f, ec)) {
+      // A command line: the words that name files (the script it runs).
+      std::istringstream words(str->get());
+      std::string word;
+      int n = 0;
+      if (str->get().find_first_of(" \t") != std::string::npos)
+        while (words >> word)
+          if (fs::is_regular_file(base / word, ec)) out << "\n[file " << key << " word " << n++ << "]\n" << read_file(base / word);
+      return;
+    }
+    out << "\n[file " << key << "]\n" << read_file(f);
+    if (f.extension() != ".toml" || depth >= 3) return;
+    toml::table parsed;
+    try {
+      parsed = toml::parse_file(f.string());
+    } catch (const toml::parse_error&) {
+      return;  // not valid TOML: its text above is enough, and its step will say what is wrong
+    }
+    if (const toml::table* model = parsed["model"].as_table())
+      append_named_files(*model, f.parent_path(), key + ">model", out, depth + 1);
   }
 }
 

@@ -196,6 +196,79 @@ search = false
   EXPECT_NE(slurp(fs::path(out) / "02-verify" / "verify.json"), first);
 }
 
+TEST(Workflow, ResumeRerunsAComponentStepWhoseModelScriptWasEdited) {
+  // The component-doe step names comp.toml, whose command model runs
+  // comp.sh: editing the script (two levels down) reruns that step only.
+  solspace::test::TempDir tmp;
+  const auto problem = tmp.write("p.toml", R"(
+[problem]
+name = "system"
+[model]
+type = "expression"
+[[variable]]
+name = "x"
+lower = 0
+upper = 1
+reference = 0.1
+[[variable]]
+name = "y"
+lower = 0
+upper = 1
+reference = 0.1
+[[qoi]]
+name = "s"
+expression = "x + y"
+[[requirement]]
+qoi = "s"
+max = 1.0
+[workflow]
+[[workflow.step]]
+kind = "box"
+space_samples = 0
+[[workflow.step]]
+kind = "component-doe"
+component = "comp.toml"
+n = 8
+)");
+  tmp.write("comp.toml", R"(
+[problem]
+name = "component"
+[model]
+type = "command"
+command = "sh comp.sh {input} {output}"
+[[variable]]
+name = "a"
+lower = 0
+upper = 1
+reference = 0.5
+[[qoi]]
+name = "x_c"
+[cascade]
+[[cascade.map]]
+qoi = "x_c"
+variable = "x"
+)");
+  const std::string half = "awk -F, 'NR==1{print \"id,x_c\"; next}{print $1\",\"$2/2}' \"$1\" > \"$2\"\n";
+  const std::string whole = "awk -F, 'NR==1{print \"id,x_c\"; next}{print $1\",\"$2}' \"$1\" > \"$2\"\n";
+  tmp.write("comp.sh", half);
+  const auto out = (tmp / "out").string();
+  auto r = run_cli({"run", problem.string(), "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto first = slurp(fs::path(out) / "02-component-doe" / "doe.csv");
+
+  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(manifest(out)["steps"][1]["status"], "reused");
+
+  tmp.write("comp.sh", whole);
+  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = manifest(out);
+  EXPECT_EQ(m["steps"][0]["status"], "reused");
+  EXPECT_EQ(m["steps"][1]["status"], "done");
+  EXPECT_NE(slurp(fs::path(out) / "02-component-doe" / "doe.csv"), first);
+}
+
 TEST(Workflow, FailedEvaluationsAreRecordedAndAMissingFileRerunsItsStep) {
   solspace::test::TempDir tmp;
   const auto problem = tmp.write("p.toml", R"(
