@@ -5,6 +5,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -143,27 +144,55 @@ TEST(Workflow, ResumeRerunsAChangedStepAndEverythingAfterIt) {
   for (const auto& s : m["steps"]) EXPECT_EQ(s["status"], "done") << s["name"];
 }
 
-TEST(Workflow, ResumeRerunsAStepWhoseNamedFileWasEdited) {
-  solspace::test::TempDir tmp;
-  const auto problem = tmp.write("p.toml", R"(
+namespace {
+// x + y <= 1 on the unit square; a [workflow] of two steps follows.
+const std::string kSumProblem = R"(
 [problem]
-name = "verify a box from a file"
+name = "sum"
 [model]
 type = "expression"
 [[variable]]
 name = "x"
 lower = 0
 upper = 1
+reference = 0.1
 [[variable]]
 name = "y"
 lower = 0
 upper = 1
+reference = 0.1
 [[qoi]]
 name = "s"
 expression = "x + y"
 [[requirement]]
 qoi = "s"
 max = 1.0
+)";
+
+// Runs the two-step workflow, resumes it unchanged (all reused), calls
+// `edit` on a file the second step depends on and resumes again: the first
+// step is reused, the second reruns and its `output` changes.
+void expect_edit_reruns_the_second_step(const fs::path& problem, const fs::path& out, const fs::path& output,
+                                        const std::function<void()>& edit) {
+  auto r = run_cli({"run", problem.string(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto first = slurp(out / output);
+  r = run_cli({"run", problem.string(), "-o", out.string(), "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(manifest(out)["steps"][1]["status"], "reused");
+  edit();
+  r = run_cli({"run", problem.string(), "-o", out.string(), "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = manifest(out);
+  EXPECT_EQ(m["steps"][0]["status"], "reused");
+  EXPECT_EQ(m["steps"][1]["status"], "done");
+  EXPECT_NE(slurp(out / output), first);
+}
+}  // namespace
+
+TEST(Workflow, ResumeRerunsAStepWhoseNamedFileWasEdited) {
+  solspace::test::TempDir tmp;
+  const auto problem = tmp.write("p.toml", kSumProblem + R"(
 [workflow]
 [[workflow.step]]
 kind = "evaluate"
@@ -173,54 +202,17 @@ box = "box.json"
 samples = 50
 search = false
 )");
-  const std::string good = R"({"variables": {"x": {"lower": 0, "upper": 0.4}, "y": {"lower": 0, "upper": 0.4}}})";
-  const std::string bad = R"({"variables": {"x": {"lower": 0, "upper": 0.9}, "y": {"lower": 0, "upper": 0.9}}})";
-  tmp.write("box.json", good);
-  const auto out = (tmp / "out").string();
-  ASSERT_EQ(run_cli({"run", problem.string(), "-o", out}).exit_code, 0);
-  const auto first = slurp(fs::path(out) / "02-verify" / "verify.json");
-
-  // Same box file: everything is reused.
-  auto r = run_cli({"run", problem.string(), "-o", out, "--resume"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto m = manifest(out);
-  EXPECT_EQ(m["steps"][1]["status"], "reused");
-
-  // An edited box file reruns the step that reads it, not the one before.
-  tmp.write("box.json", bad);
-  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  m = manifest(out);
-  EXPECT_EQ(m["steps"][0]["status"], "reused");
-  EXPECT_EQ(m["steps"][1]["status"], "done");
-  EXPECT_NE(slurp(fs::path(out) / "02-verify" / "verify.json"), first);
+  tmp.write("box.json", R"({"variables": {"x": {"lower": 0, "upper": 0.4}, "y": {"lower": 0, "upper": 0.4}}})");
+  expect_edit_reruns_the_second_step(problem, tmp / "out", "02-verify/verify.json", [&] {
+    tmp.write("box.json", R"({"variables": {"x": {"lower": 0, "upper": 0.9}, "y": {"lower": 0, "upper": 0.9}}})");
+  });
 }
 
 TEST(Workflow, ResumeRerunsAComponentStepWhoseModelScriptWasEdited) {
   // The component-doe step names comp.toml, whose command model runs
   // comp.sh: editing the script (two levels down) reruns that step only.
   solspace::test::TempDir tmp;
-  const auto problem = tmp.write("p.toml", R"(
-[problem]
-name = "system"
-[model]
-type = "expression"
-[[variable]]
-name = "x"
-lower = 0
-upper = 1
-reference = 0.1
-[[variable]]
-name = "y"
-lower = 0
-upper = 1
-reference = 0.1
-[[qoi]]
-name = "s"
-expression = "x + y"
-[[requirement]]
-qoi = "s"
-max = 1.0
+  const auto problem = tmp.write("p.toml", kSumProblem + R"(
 [workflow]
 [[workflow.step]]
 kind = "box"
@@ -248,25 +240,10 @@ name = "x_c"
 qoi = "x_c"
 variable = "x"
 )");
-  const std::string half = "awk -F, 'NR==1{print \"id,x_c\"; next}{print $1\",\"$2/2}' \"$1\" > \"$2\"\n";
-  const std::string whole = "awk -F, 'NR==1{print \"id,x_c\"; next}{print $1\",\"$2}' \"$1\" > \"$2\"\n";
-  tmp.write("comp.sh", half);
-  const auto out = (tmp / "out").string();
-  auto r = run_cli({"run", problem.string(), "-o", out});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto first = slurp(fs::path(out) / "02-component-doe" / "doe.csv");
-
-  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(manifest(out)["steps"][1]["status"], "reused");
-
-  tmp.write("comp.sh", whole);
-  r = run_cli({"run", problem.string(), "-o", out, "--resume"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto m = manifest(out);
-  EXPECT_EQ(m["steps"][0]["status"], "reused");
-  EXPECT_EQ(m["steps"][1]["status"], "done");
-  EXPECT_NE(slurp(fs::path(out) / "02-component-doe" / "doe.csv"), first);
+  tmp.write("comp.sh", "awk -F, 'NR==1{print \"id,x_c\"; next}{print $1\",\"$2/2}' \"$1\" > \"$2\"\n");
+  expect_edit_reruns_the_second_step(problem, tmp / "out", "02-component-doe/doe.csv", [&] {
+    tmp.write("comp.sh", "awk -F, 'NR==1{print \"id,x_c\"; next}{print $1\",\"$2}' \"$1\" > \"$2\"\n");
+  });
 }
 
 TEST(Workflow, FailedEvaluationsAreRecordedAndAMissingFileRerunsItsStep) {
