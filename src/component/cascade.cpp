@@ -164,8 +164,7 @@ std::optional<std::string> resolve_box_path(const Problem& component, const Casc
   if (!command_line_box.empty()) return command_line_box;
   if (spec.default_box.empty()) return std::nullopt;
   if (spec.default_box.is_absolute()) return spec.default_box.string();
-  const fs::path base = component.source.has_parent_path() ? component.source.parent_path() : fs::path(".");
-  return (base / spec.default_box).lexically_normal().string();
+  return (component.folder() / spec.default_box).lexically_normal().string();
 }
 
 }  // namespace solspace::component

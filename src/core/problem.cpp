@@ -66,4 +66,8 @@ const NamedBox* Problem::find_box(const std::string& n) const {
 
 std::string Problem::origin() const { return source.empty() ? std::string("problem") : source.string(); }
 
+std::filesystem::path Problem::folder() const {
+  return source.has_parent_path() ? source.parent_path() : std::filesystem::path(".");
+}
+
 }  // namespace solspace

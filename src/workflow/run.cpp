@@ -8,6 +8,7 @@
 
 #include "solspace/core/error.hpp"
 #include "solspace/core/files.hpp"
+#include "solspace/core/toml_reader.hpp"
 #include "solspace/report/report.hpp"
 #include "solspace/sampling/sampling.hpp"
 #include "step.hpp"
@@ -71,28 +72,22 @@ void append_named_files(const toml::node& node, const fs::path& base, const std:
     if (!fs::is_regular_file(f, ec)) {
       // A command line: the words that name files (the script it runs).
       std::istringstream words(str->get());
-      std::string word;
-      int n = 0;
-      if (str->get().find_first_of(" \t") != std::string::npos)
-        while (words >> word)
-          if (fs::is_regular_file(base / word, ec)) out << "\n[file " << key << " word " << n++ << "]\n" << read_file(base / word);
+      for (std::string word; words >> word;)
+        if (fs::is_regular_file(base / word, ec)) out << "\n[file " << key << " " << word << "]\n" << read_file(base / word);
       return;
     }
-    out << "\n[file " << key << "]\n" << read_file(f);
+    const std::string text = read_file(f);
+    out << "\n[file " << key << "]\n" << text;
     if (f.extension() != ".toml" || depth >= 3) return;
     toml::table parsed;
     try {
-      parsed = toml::parse_file(f.string());
-    } catch (const toml::parse_error&) {
+      parsed = parse_toml_string(text, f.string());
+    } catch (const InputError&) {
       return;  // not valid TOML: its text above is enough, and its step will say what is wrong
     }
     if (const toml::table* model = parsed["model"].as_table())
       append_named_files(*model, f.parent_path(), key + ">model", out, depth + 1);
   }
-}
-
-fs::path problem_folder(const Problem& p) {
-  return p.source.has_parent_path() ? p.source.parent_path() : fs::path(".");
 }
 
 // What every step's results depend on: the problem without its [workflow]
@@ -104,7 +99,7 @@ std::string problem_fingerprint(const Problem& p) {
   root.erase("workflow");
   std::ostringstream ss;
   ss << root;
-  if (const toml::table* model = root["model"].as_table()) append_named_files(*model, problem_folder(p), "model", ss);
+  if (const toml::table* model = root["model"].as_table()) append_named_files(*model, p.folder(), "model", ss);
   return ss.str();
 }
 
@@ -112,7 +107,7 @@ std::string problem_fingerprint(const Problem& p) {
 std::string step_fingerprint(const StepSpec& s, const Problem& p) {
   std::ostringstream ss;
   ss << s.settings_text;
-  if (s.settings) append_named_files(*s.settings, problem_folder(p), "step", ss);
+  if (s.settings) append_named_files(*s.settings, p.folder(), "step", ss);
   return ss.str();
 }
 

@@ -21,8 +21,7 @@ namespace {
 fs::path component_path(const Problem& system, const std::string& file) {
   const fs::path f(file);
   if (f.is_absolute()) return f;
-  const fs::path base = system.source.has_parent_path() ? system.source.parent_path() : fs::path(".");
-  return base / f;
+  return system.folder() / f;
 }
 
 // A file name for a component's outputs: its file stem ("rubber-mount").

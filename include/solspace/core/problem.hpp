@@ -90,6 +90,8 @@ struct Problem {
   const NamedBox* find_box(const std::string& name) const;
   // The file name for messages ("problem" when built in code).
   std::string origin() const;
+  // The folder that file names in the problem are relative to ("." when built in code).
+  std::filesystem::path folder() const;
 };
 
 }  // namespace solspace
