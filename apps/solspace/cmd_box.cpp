@@ -22,20 +22,16 @@ namespace {
 
 struct BoxCliOptions {
   std::string problem;
-  std::string mode = "certified";
-  std::uint64_t seed = 1;
-  std::size_t budget = 0;
-  std::size_t samples = 0;
-  double target_purity = 0.99;
-  double confidence = 0.95;
+  BoxOptions box;  // its defaults are the flags' defaults
+  std::string mode = std::string(to_string(box.mode));
+  std::string trim = std::string(to_string(box.trim));
   std::vector<std::string> fix;
   std::vector<std::string> min_width;
   std::vector<std::string> weight;
   std::string start_box;
-  std::size_t space_samples = 2000;
+  std::size_t space_samples = kDefaultSpaceSamples;
   unsigned threads = 0;
   std::string table;
-  std::string trim = "best";
   std::string output;
   bool quiet = false;
 };
@@ -57,33 +53,30 @@ std::string default_table_path(const std::string& output) {
   return (p.parent_path() / (stem + "-requirements.csv")).string();
 }
 
+// The flags as box options, validated: an error names its flag.
+BoxOptions box_options(const BoxCliOptions& o, const Problem& p) {
+  BoxOptions bo = o.box;
+  auto check = [](const std::optional<OptionError>& e) {
+    if (e) throw InputError(flag_for_key(e->key) + ": " + e->message);
+  };
+  check(parse_box_mode(o.mode, bo.mode));
+  check(parse_trim_method(o.trim, bo.trim));
+  std::vector<std::string> at_reference;
+  for (const auto& f : o.fix) {
+    if (f.find('=') == std::string::npos) at_reference.push_back(f);
+    else bo.fixed.insert(parse_assignment("--fix", f));
+  }
+  check(fix_at_reference(p, at_reference, bo.fixed));
+  for (const auto& m : o.min_width) bo.min_widths.insert(parse_assignment("--min-width", m));
+  for (const auto& w : o.weight) bo.weights.insert(parse_assignment("--weight", w));
+  check(bo.Validate(p));
+  return bo;
+}
+
 int run_box(const BoxCliOptions& o) {
   const LoadedProblem lp = load(o.problem);
   const Problem& p = lp.problem;
-  BoxOptions bo;
-  const auto mode = box_mode_from_string(o.mode);
-  if (!mode) throw InputError(fmt::format("--mode: unknown mode '{}'; choose certified or probabilistic", o.mode));
-  bo.mode = *mode;
-  bo.seed = o.seed;
-  bo.max_evaluations = o.budget;
-  bo.samples_per_iteration = o.samples;
-  bo.target_purity = o.target_purity;
-  bo.confidence = o.confidence;
-  const auto trim = trim_method_from_string(o.trim);
-  if (!trim) throw InputError(fmt::format("--trim: unknown method '{}'; choose best, greedy, centre-first or classic", o.trim));
-  bo.trim = *trim;
-  for (const auto& f : o.fix) {
-    if (f.find('=') == std::string::npos) {
-      const auto i = p.variable_index(f);
-      if (!i) throw InputError(fmt::format("--fix '{}': unknown variable (not in problem '{}')", f, p.name));
-      bo.fixed[f] = p.variables[*i].reference;
-    } else {
-      const auto [var, value] = parse_assignment("--fix", f);
-      bo.fixed[var] = value;
-    }
-  }
-  for (const auto& m : o.min_width) bo.min_widths.insert(parse_assignment("--min-width", m));
-  for (const auto& w : o.weight) bo.weights.insert(parse_assignment("--weight", w));
+  BoxOptions bo = box_options(o, p);
   std::optional<Box> start_box;
   if (!o.start_box.empty()) start_box = read_box_file(p, o.start_box);
 
@@ -105,7 +98,7 @@ int run_box(const BoxCliOptions& o) {
 
   std::optional<RetainedSpace> retained;
   if (o.space_samples > 0 && r.start.found)
-    retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), o.space_samples, derive_seed(o.seed, 77));
+    retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), o.space_samples, derive_seed(bo.seed, 77));
 
   const std::string table = o.table.empty() ? default_table_path(o.output) : o.table;
   write_json_file(o.output, box_json(p, r, bo, retained ? &*retained : nullptr));
@@ -134,19 +127,22 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabi
   auto o = std::make_shared<BoxCliOptions>();
   sub.add_option("PROBLEM", o->problem, "problem file (TOML)")->required();
   sub.add_option("--mode", o->mode, "certified (a worst-case search finds no bad design) or probabilistic (purity statement only)")
-      ->default_str("certified");
-  sub.add_option("--seed", o->seed, "random seed")->default_str("1");
-  add_count_option(sub, "--budget", o->budget, "evaluation budget (default: 3000 + 1000 x variables)", 1);
-  add_count_option(sub, "--samples-per-iteration", o->samples, "designs sampled per iteration (default: max(100, 10 x variables))", 1);
-  sub.add_option("--target-purity", o->target_purity, "target good fraction a_target of the purity statement")->default_str("0.99");
-  sub.add_option("--confidence", o->confidence, "confidence of the purity statement: P(a >= a_target) >= C")->default_str("0.95");
+      ->default_str(o->mode);
+  sub.add_option("--seed", o->box.seed, "random seed")->default_str(fmt::format("{}", o->box.seed));
+  add_count_option(sub, "--budget", o->box.max_evaluations, "evaluation budget (default: 3000 + 1000 x variables)", 1);
+  add_count_option(sub, "--samples-per-iteration", o->box.samples_per_iteration,
+                   "designs sampled per iteration (default: max(100, 10 x variables))", 1);
+  sub.add_option("--target-purity", o->box.target_purity, "target good fraction a_target of the purity statement")
+      ->default_str(fmt::format("{}", o->box.target_purity));
+  sub.add_option("--confidence", o->box.confidence, "confidence of the purity statement: P(a >= a_target) >= C")
+      ->default_str(fmt::format("{}", o->box.confidence));
   sub.add_option("--fix", o->fix, "fix a variable: VAR (at its reference) or VAR=VALUE (repeatable)");
   sub.add_option("--min-width", o->min_width, "minimum width of a variable's range: VAR=WIDTH (repeatable)");
   sub.add_option("--weight", o->weight, "weight of a variable in the box-size measure: VAR=W (default 1; repeatable)");
   sub.add_option("--start-box", o->start_box, "start the exploration from this box (a box JSON file) instead of a design");
   add_count_option(sub, "--space-samples", o->space_samples, "design-space samples for the retained solution space (0: skip)", 0)
-      ->default_str("2000");
-  sub.add_option("--trim", o->trim, "trimming against bad samples: best|greedy|centre-first|classic")->default_str("best");
+      ->default_str(fmt::format("{}", o->space_samples));
+  sub.add_option("--trim", o->trim, "trimming against bad samples: best|greedy|centre-first|classic")->default_str(o->trim);
   add_threads_option(sub, o->threads);
   sub.add_option("--table", o->table, "component-requirements CSV (default: BOX-requirements.csv beside the box file)");
   sub.add_flag("-q,--quiet", o->quiet, "no progress line");

@@ -13,19 +13,32 @@ namespace {
 
 constexpr int kExitViolates = 3;
 
+// The command estimates the retained solution space unless told not to.
+VerifyOptions defaults() {
+  VerifyOptions o;
+  o.space_samples = kDefaultSpaceSamples;
+  return o;
+}
+
 struct VerifyCliOptions {
   std::string problem;
   std::string box;
-  std::size_t n = 10000;
-  std::string method = "sobol";
-  std::uint64_t seed = 1;
-  double confidence = 0.95;
-  double target_purity = 0.99;
-  bool no_search = false;
-  std::size_t space_samples = 2000;
+  VerifyOptions verify = defaults();  // the flags' defaults
+  std::string method = std::string(to_string(verify.method));
+  bool no_search = !verify.worst_case_search;
   unsigned threads = 0;
   bool json = false;
 };
+
+// The flags as verify options, validated: an error names its flag.
+VerifyOptions verify_options(const VerifyCliOptions& o) {
+  VerifyOptions vo = o.verify;
+  vo.worst_case_search = !o.no_search;
+  auto e = parse_verify_method(o.method, vo.method);
+  if (!e) e = vo.Validate();
+  if (e) throw InputError(flag_for_key(e->key, {{"samples", "-n"}}) + ": " + e->message);
+  return vo;
+}
 
 std::string design_text(const Problem& p, const std::vector<double>& x) {
   std::string s;
@@ -48,17 +61,8 @@ std::string where_text(const Problem& p, const Box& box, const Box& region) {
 int run_verify(const VerifyCliOptions& o) {
   const LoadedProblem lp = load(o.problem, o.json);
   const Problem& p = lp.problem;
+  const VerifyOptions vo = verify_options(o);
   const Box box = read_box_file(p, o.box);
-  VerifyOptions vo;
-  const auto method = sampling_method_from_string(o.method);
-  if (!method) throw InputError(fmt::format("--method: unknown sampling method '{}'", o.method));
-  vo.samples = o.n;
-  vo.method = *method;
-  vo.seed = o.seed;
-  vo.confidence = o.confidence;
-  vo.target_purity = o.target_purity;
-  vo.worst_case_search = !o.no_search;
-  vo.space_samples = o.space_samples;
   EvaluatorOptions eo;
   eo.threads = o.threads;
   if (!o.json) eo.progress = progress_printer("verify");
@@ -126,14 +130,16 @@ SOLSPACE_COMMAND({"verify", "Verify a box independently: fresh sample, purity bo
   auto o = std::make_shared<VerifyCliOptions>();
   sub.add_option("PROBLEM", o->problem, "problem file (TOML)")->required();
   sub.add_option("--box", o->box, "box JSON file (from solspace box, or any file with \"variables\")")->required();
-  add_count_option(sub, "-n", o->n, "designs to sample in the box", 1)->default_str("10000");
-  sub.add_option("--method", o->method, "sampling method: sobol|mc|lhs|sobol-shift|sobol-plain")->default_str("sobol");
-  sub.add_option("--seed", o->seed, "random seed")->default_str("1");
-  sub.add_option("--confidence", o->confidence, "confidence of the one-sided lower bound")->default_str("0.95");
-  sub.add_option("--target-purity", o->target_purity, "report P(good fraction >= this)")->default_str("0.99");
+  add_count_option(sub, "-n", o->verify.samples, "designs to sample in the box", 1)->default_str(fmt::format("{}", o->verify.samples));
+  sub.add_option("--method", o->method, "sampling method: sobol|mc|lhs|sobol-shift|sobol-plain")->default_str(o->method);
+  sub.add_option("--seed", o->verify.seed, "random seed")->default_str(fmt::format("{}", o->verify.seed));
+  sub.add_option("--confidence", o->verify.confidence, "confidence of the one-sided lower bound")
+      ->default_str(fmt::format("{}", o->verify.confidence));
+  sub.add_option("--target-purity", o->verify.target_purity, "report P(good fraction >= this)")
+      ->default_str(fmt::format("{}", o->verify.target_purity));
   sub.add_flag("--no-search", o->no_search, "skip the worst-case search (sample only)");
-  add_count_option(sub, "--space-samples", o->space_samples, "design-space samples for the retained solution space (0: skip)", 0)
-      ->default_str("2000");
+  add_count_option(sub, "--space-samples", o->verify.space_samples, "design-space samples for the retained solution space (0: skip)", 0)
+      ->default_str(fmt::format("{}", o->verify.space_samples));
   add_threads_option(sub, o->threads);
   sub.add_flag("--json", o->json, "print one JSON object instead of text");
   sub.footer("Exit status: 0 when no bad design is found, 3 when the box holds a bad design (sample or worst case).\n"

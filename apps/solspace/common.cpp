@@ -45,6 +45,13 @@ std::pair<std::string, double> parse_assignment(const std::string& option, const
   return {a.substr(0, eq), *value};
 }
 
+std::string flag_for_key(const std::string& key, const std::map<std::string, std::string>& renamed) {
+  if (const auto it = renamed.find(key); it != renamed.end()) return it->second;
+  std::string flag = "--" + key;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
 namespace {
 template <typename T>
 CLI::Option* add_integer_option(CLI::App& sub, const std::string& name, T& target, const std::string& help, long long min,

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the subcommands: loading a problem with its warnings,
 // choosing a design, plain-text tables and progress lines.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ std::vector<double> select_design(const Problem& problem, const std::string& des
 
 // "VAR=VALUE" -> (VAR, VALUE); InputError naming `option` when malformed.
 std::pair<std::string, double> parse_assignment(const std::string& option, const std::string& text);
+
+// The flag of a library option whose key a problem file spells
+// "target_purity": "--target-purity", unless `renamed` names another flag.
+// Errors the library reports at a key are reported at the flag this way.
+std::string flag_for_key(const std::string& key, const std::map<std::string, std::string>& renamed = {});
 
 // A plain-text table with aligned columns; numbers are right-aligned.
 std::string text_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

@@ -601,22 +601,7 @@ BoxResult Run::finish() {
 
 BoxOptimizer::BoxOptimizer(const Problem& problem, Evaluator& evaluator, BoxOptions options)
     : problem_(problem), evaluator_(evaluator), options_(std::move(options)) {
-  std::string why;
-  if (!options_.IsValid(&why)) throw InputError("box options: " + why);
-  auto check = [&](const std::map<std::string, double>& m, const char* what) {
-    for (const auto& [name, v] : m) {
-      const auto i = problem.variable_index(name);
-      if (!i) throw InputError(fmt::format("box options: {}: unknown variable '{}' (not in problem '{}')", what, name, problem.name));
-      const auto& var = problem.variables[*i];
-      if (std::string_view(what) == "fixed" && (v < var.lower || v > var.upper))
-        throw InputError(fmt::format("box options: fixed: {} = {} lies outside its design-space range [{}, {}]", name, v, var.lower, var.upper));
-      if (std::string_view(what) == "minimum width" && v > var.upper - var.lower)
-        throw InputError(fmt::format("box options: minimum width: {} = {} exceeds its design-space range {}", name, v, var.upper - var.lower));
-    }
-  };
-  check(options_.fixed, "fixed");
-  check(options_.min_widths, "minimum width");
-  check(options_.weights, "weight");
+  if (const auto e = options_.Validate(problem)) throw InputError("box options: " + e->text());
 }
 
 BoxResult BoxOptimizer::run(const std::optional<Box>& start_box) {

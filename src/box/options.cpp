@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/problem.hpp"
+
 namespace solspace {
 namespace {
 
@@ -36,12 +38,88 @@ std::optional<E> value_of(const Named<E> (&table)[N], std::string_view name) {
   return std::nullopt;
 }
 
-bool fail(std::string* why, std::string message) {
-  if (why) *why = std::move(message);
-  return false;
+// "a, b or c"
+template <typename E, std::size_t N>
+std::string choices(const Named<E> (&table)[N]) {
+  std::string s;
+  for (std::size_t k = 0; k < N; ++k) s += fmt::format("{}{}", k == 0 ? "" : k + 1 == N ? " or " : ", ", table[k].name);
+  return s;
 }
 
 bool in_open_unit(double v) { return v > 0.0 && v < 1.0; }
+
+std::optional<OptionError> error(std::string key, std::string message) { return OptionError{std::move(key), std::move(message)}; }
+
+// Ceres' IsValid() on top of Validate().
+bool valid(const std::optional<OptionError>& e, std::string* why) {
+  if (e && why) *why = e->text();
+  return !e;
+}
+
+std::string unknown_variable(const Problem& p, const std::string& name) {
+  return fmt::format("unknown variable '{}' (not in problem '{}')", name, p.name);
+}
+
+// The scalar options of the optimiser.
+std::optional<OptionError> validate_settings(const BoxOptions& o) {
+  if (o.samples_per_iteration != 0 && o.samples_per_iteration < 10)
+    return error("samples_per_iteration", fmt::format("must be 0 (automatic) or at least 10, not {}", o.samples_per_iteration));
+  if (!in_open_unit(o.exploration_share)) return error("exploration_share", "must lie in (0, 1)");
+  if (!(o.min_growth_rate > 0.0)) return error("min_growth_rate", "must be positive");
+  if (!(o.max_growth_rate >= o.min_growth_rate) || !(o.max_growth_rate <= 1.0))
+    return error("max_growth_rate", fmt::format("the growth-rate bounds must satisfy 0 < min ({}) <= max ({}) <= 1",
+                                                o.min_growth_rate, o.max_growth_rate));
+  if (!(o.initial_growth_rate >= o.min_growth_rate && o.initial_growth_rate <= o.max_growth_rate))
+    return error("initial_growth_rate", fmt::format("{} must lie between the growth-rate bounds [{}, {}]", o.initial_growth_rate,
+                                                    o.min_growth_rate, o.max_growth_rate));
+  if (!in_open_unit(o.target_good_fraction)) return error("target_good_fraction", "must lie in (0, 1)");
+  if (!(o.overshoot_fraction >= 0.0 && o.overshoot_fraction < 1.0)) return error("overshoot_fraction", "must lie in [0, 1)");
+  if (o.stall_iterations < 1) return error("stall_iterations", "must be at least 1");
+  if (!(o.stall_growth >= 0.0)) return error("stall_growth", "must not be negative");
+  if (o.max_iterations < 1) return error("max_iterations", "must be at least 1");
+  if (!in_open_unit(o.target_purity))
+    return error("target_purity", fmt::format("must lie strictly between 0 and 1, not {}", o.target_purity));
+  if (!in_open_unit(o.confidence)) return error("confidence", fmt::format("must lie strictly between 0 and 1, not {}", o.confidence));
+  if (!(o.proof_effort >= 0.0)) return error("proof_effort", "must not be negative");
+  if (!(o.refine_share >= 0.0 && o.refine_share <= 1.0)) return error("refine_share", "must lie in [0, 1]");
+  return std::nullopt;
+}
+
+// The variable `name` of `p`; nullptr without a problem or when it has none of that name.
+const Variable* find_variable(const Problem* p, const std::string& name) {
+  const auto i = p ? p->variable_index(name) : std::nullopt;
+  return i ? &p->variables[*i] : nullptr;
+}
+
+// The per-variable options; with a problem also against its variables.
+std::optional<OptionError> validate_variables(const BoxOptions& o, const Problem* p) {
+  for (const auto& [name, v] : o.fixed) {
+    const Variable* var = find_variable(p, name);
+    if (p && !var) return error("fix", unknown_variable(*p, name));
+    if (var && !(v >= var->lower && v <= var->upper))
+      return error("fix", fmt::format("'{}' = {} lies outside its range [{}, {}]", name, v, var->lower, var->upper));
+    if (!std::isfinite(v)) return error("fix", fmt::format("'{}' = {} must be finite", name, v));
+  }
+  for (const auto& [name, v] : o.min_widths) {
+    const Variable* var = find_variable(p, name);
+    if (p && !var) return error("min_width", unknown_variable(*p, name));
+    if (var && !(v >= 0.0 && v <= var->upper - var->lower))
+      return error("min_width", fmt::format("'{}' = {} must lie in [0, {}] (the width of its range)", name, v, var->upper - var->lower));
+    if (!(v >= 0.0) || !std::isfinite(v)) return error("min_width", fmt::format("'{}' = {} must be a finite number >= 0", name, v));
+    if (v > 0.0 && o.fixed.count(name)) return error("min_width", fmt::format("'{}' is fixed and cannot have a minimum width", name));
+  }
+  for (const auto& [name, v] : o.weights) {
+    if (p && !find_variable(p, name)) return error("weight", unknown_variable(*p, name));
+    if (!(v >= 0.0) || !std::isfinite(v)) return error("weight", fmt::format("'{}' = {} must be a finite number >= 0", name, v));
+  }
+  return std::nullopt;
+}
+
+std::optional<OptionError> validate_box(const BoxOptions& o, const Problem* p) {
+  if (auto e = validate_settings(o)) return e;
+  if (auto e = validate_variables(o, p)) return e;
+  return o.worst_case.Validate();
+}
 
 }  // namespace
 
@@ -57,42 +135,40 @@ std::optional<TrimMethod> trim_method_from_string(std::string_view n) { return v
 std::string_view to_string(LocalOptimizer m) { return name_of(kLocal, m); }
 std::optional<LocalOptimizer> local_optimizer_from_string(std::string_view n) { return value_of(kLocal, n); }
 
-bool WorstCaseOptions::IsValid(std::string* why) const {
-  if (max_corners < 1) return fail(why, "worst_case.max_corners must be at least 1");
-  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail(why, "worst_case.tolerance must lie in (0, 1)");
-  return true;
+std::optional<OptionError> WorstCaseOptions::Validate() const {
+  if (max_corners < 1) return error("worst_case.max_corners", "must be at least 1");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return error("worst_case.tolerance", "must lie in (0, 1)");
+  return std::nullopt;
 }
 
-bool BoxOptions::IsValid(std::string* why) const {
-  if (samples_per_iteration != 0 && samples_per_iteration < 10)
-    return fail(why, fmt::format("samples_per_iteration must be 0 (automatic) or at least 10, not {}", samples_per_iteration));
-  if (!in_open_unit(exploration_share)) return fail(why, "exploration_share must lie in (0, 1)");
-  if (!(min_growth_rate > 0.0)) return fail(why, "min_growth_rate must be positive");
-  if (!(max_growth_rate >= min_growth_rate) || !(max_growth_rate <= 1.0))
-    return fail(why, fmt::format("growth-rate bounds must satisfy 0 < min ({}) <= max ({}) <= 1", min_growth_rate, max_growth_rate));
-  if (!(initial_growth_rate >= min_growth_rate && initial_growth_rate <= max_growth_rate))
-    return fail(why, fmt::format("initial_growth_rate ({}) must lie between the growth-rate bounds [{}, {}]",
-                                 initial_growth_rate, min_growth_rate, max_growth_rate));
-  if (!in_open_unit(target_good_fraction)) return fail(why, "target_good_fraction must lie in (0, 1)");
-  if (!(overshoot_fraction >= 0.0 && overshoot_fraction < 1.0)) return fail(why, "overshoot_fraction must lie in [0, 1)");
-  if (stall_iterations < 1) return fail(why, "stall_iterations must be at least 1");
-  if (!(stall_growth >= 0.0)) return fail(why, "stall_growth must not be negative");
-  if (max_iterations < 1) return fail(why, "max_iterations must be at least 1");
-  if (!in_open_unit(target_purity))
-    return fail(why, fmt::format("target purity must lie strictly between 0 and 1, not {}", target_purity));
-  if (!in_open_unit(confidence)) return fail(why, fmt::format("confidence must lie strictly between 0 and 1, not {}", confidence));
-  if (!(proof_effort >= 0.0)) return fail(why, "proof_effort must not be negative");
-  for (const auto& [name, v] : fixed)
-    if (!std::isfinite(v)) return fail(why, fmt::format("fixed value of '{}' must be finite", name));
-  for (const auto& [name, v] : min_widths)
-    if (!(v >= 0.0) || !std::isfinite(v)) return fail(why, fmt::format("minimum width of '{}' must be a finite number >= 0", name));
-  for (const auto& [name, v] : weights)
-    if (!(v >= 0.0) || !std::isfinite(v)) return fail(why, fmt::format("weight of '{}' must be a finite number >= 0", name));
-  for (const auto& [name, v] : fixed)
-    if (min_widths.count(name) && min_widths.at(name) > 0.0)
-      return fail(why, fmt::format("'{}' is fixed and cannot have a minimum width", name));
-  if (!(refine_share >= 0.0 && refine_share <= 1.0)) return fail(why, "refine_share must lie in [0, 1]");
-  return worst_case.IsValid(why);
+bool WorstCaseOptions::IsValid(std::string* why) const { return valid(Validate(), why); }
+
+std::optional<OptionError> BoxOptions::Validate() const { return validate_box(*this, nullptr); }
+std::optional<OptionError> BoxOptions::Validate(const Problem& problem) const { return validate_box(*this, &problem); }
+bool BoxOptions::IsValid(std::string* why) const { return valid(Validate(), why); }
+
+std::optional<OptionError> parse_box_mode(std::string_view name, BoxMode& mode) {
+  const auto m = box_mode_from_string(name);
+  if (!m) return error("mode", fmt::format("unknown mode '{}'; choose {}", name, choices(kModes)));
+  mode = *m;
+  return std::nullopt;
+}
+
+std::optional<OptionError> parse_trim_method(std::string_view name, TrimMethod& trim) {
+  const auto t = trim_method_from_string(name);
+  if (!t) return error("trim", fmt::format("unknown method '{}'; choose {}", name, choices(kTrims)));
+  trim = *t;
+  return std::nullopt;
+}
+
+std::optional<OptionError> fix_at_reference(const Problem& problem, const std::vector<std::string>& names,
+                                            std::map<std::string, double>& fixed) {
+  for (const auto& name : names) {
+    const auto i = problem.variable_index(name);
+    if (!i) return error("fix", unknown_variable(problem, name));
+    fixed[name] = problem.variables[*i].reference;
+  }
+  return std::nullopt;
 }
 
 std::size_t BoxOptions::samples_for(std::size_t d) const {

@@ -10,20 +10,30 @@
 
 namespace solspace {
 
+std::optional<OptionError> VerifyOptions::Validate() const {
+  if (samples < 1) return OptionError{"samples", "must be at least 1"};
+  if (!(target_purity > 0.0 && target_purity < 1.0))
+    return OptionError{"target_purity", fmt::format("must lie strictly between 0 and 1, not {}", target_purity)};
+  if (!(confidence > 0.0 && confidence < 1.0))
+    return OptionError{"confidence", fmt::format("must lie strictly between 0 and 1, not {}", confidence)};
+  return worst_case.Validate();
+}
+
 bool VerifyOptions::IsValid(std::string* why) const {
-  auto fail = [&](std::string m) {
-    if (why) *why = std::move(m);
-    return false;
-  };
-  if (samples < 1) return fail("samples must be at least 1");
-  if (!(target_purity > 0.0 && target_purity < 1.0)) return fail(fmt::format("target purity must lie strictly between 0 and 1, not {}", target_purity));
-  if (!(confidence > 0.0 && confidence < 1.0)) return fail(fmt::format("confidence must lie strictly between 0 and 1, not {}", confidence));
-  return worst_case.IsValid(why);
+  const auto e = Validate();
+  if (e && why) *why = e->text();
+  return !e;
+}
+
+std::optional<OptionError> parse_verify_method(std::string_view name, SamplingMethod& method) {
+  const auto m = sampling_method_from_string(name);
+  if (!m) return OptionError{"method", fmt::format("unknown sampling method '{}'", name)};
+  method = *m;
+  return std::nullopt;
 }
 
 Verification verify_box(const Problem& problem, Evaluator& evaluator, const Box& box, const VerifyOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw InputError("verify options: " + why);
+  if (const auto e = o.Validate()) throw InputError("verify options: " + e->text());
   if (box.dims() != problem.dims()) throw InputError(fmt::format("verify: the box has {} variables, the problem {}", box.dims(), problem.dims()));
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t e0 = evaluator.evaluations();

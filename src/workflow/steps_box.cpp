@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "solspace/box/optimizer.hpp"
+#include "solspace/box/options_file.hpp"
 #include "solspace/box/report.hpp"
 #include "solspace/box/retained.hpp"
 #include "solspace/box/verify.hpp"
@@ -27,80 +28,23 @@
 namespace solspace::workflow {
 namespace {
 
-const std::vector<std::string> kBoxKeys = {"mode",   "budget",    "samples_per_iteration", "target_purity", "confidence",
-                                           "trim",   "fix",       "min_width",             "weight",        "start_box",
-                                           "space_samples", "on", "conservative",          "kappa"};
-const std::vector<std::string> kVerifyKeys = {"box", "samples", "method", "target_purity", "confidence", "search", "space_samples"};
-
-// A per-variable table `{ VAR = number }`; InputError at the key otherwise.
-std::map<std::string, double> variable_table(const TomlReader& s, const char* key, const Problem& p) {
-  std::map<std::string, double> out;
-  const toml::table* t = s.optional_table(key);
-  if (!t) {
-    if (s.has(key)) s.fail(key, "expected a table of variable = value, e.g. { c_x = 0.05 }");
-    return out;
-  }
-  for (const auto& [k, v] : *t) {
-    const std::string name(k.str());
-    if (!p.variable_index(name)) s.fail(key, fmt::format("unknown variable '{}'", name));
-    if (!v.is_number()) s.fail(key, fmt::format("'{}' must be a number", name));
-    out[name] = v.value<double>().value();
-  }
-  return out;
+// The step's own keys beside the box options (box/options_file.hpp).
+std::vector<std::string> box_step_keys() {
+  std::vector<std::string> keys = box_option_keys();
+  keys.insert(keys.end(), {"start_box", "space_samples", "on", "conservative", "kappa"});
+  return keys;
 }
 
-// `fix` is a list of variable names (held at their reference) or a table of values.
-std::map<std::string, double> fixed_variables(const TomlReader& s, const Problem& p) {
-  if (s.has("fix") && s.node("fix")->is_table()) return variable_table(s, "fix", p);
-  std::map<std::string, double> out;
-  if (!s.has("fix")) return out;
-  for (const auto& name : s.string_list("fix")) {
-    const auto i = p.variable_index(name);
-    if (!i) s.fail("fix", fmt::format("unknown variable '{}'", name));
-    out[name] = p.variables[*i].reference;
-  }
-  return out;
+std::vector<std::string> verify_step_keys() {
+  std::vector<std::string> keys = {"box"};
+  const auto& options = verify_option_keys();
+  keys.insert(keys.end(), options.begin(), options.end());
+  return keys;
 }
 
-// A probability setting strictly between 0 and 1.
-double unit_interval(const TomlReader& s, const char* key, double fallback) {
-  const double v = s.number_or(key, fallback);
-  if (!(v > 0.0 && v < 1.0)) s.fail(key, fmt::format("must lie strictly between 0 and 1, not {}", v));
-  return v;
-}
-
-BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
-  BoxOptions o;
-  const std::string mode = s.string_or("mode", "certified");
-  const auto m = box_mode_from_string(mode);
-  if (!m) s.fail("mode", fmt::format("unknown mode '{}'; choose certified or probabilistic", mode));
-  o.mode = *m;
-  const std::string trim = s.string_or("trim", "best");
-  const auto t = trim_method_from_string(trim);
-  if (!t) s.fail("trim", fmt::format("unknown method '{}'; choose best, greedy, centre-first or classic", trim));
-  o.trim = *t;
-  o.max_evaluations = s.count("budget", 0, 0, kMaxDesignCount);  // 0: the default
-  o.samples_per_iteration = s.count("samples_per_iteration", 0, 0, kMaxDesignCount);
-  o.target_purity = unit_interval(s, "target_purity", o.target_purity);
-  o.confidence = unit_interval(s, "confidence", o.confidence);
-  o.fixed = fixed_variables(s, p);
-  o.min_widths = variable_table(s, "min_width", p);
-  o.weights = variable_table(s, "weight", p);
-  for (const auto& [name, v] : o.fixed) {
-    const Variable& var = p.variables[*p.variable_index(name)];
-    if (!(v >= var.lower && v <= var.upper))
-      s.fail("fix", fmt::format("'{}' = {} lies outside its range [{}, {}]", name, v, var.lower, var.upper));
-  }
-  for (const auto& [name, v] : o.min_widths) {
-    const Variable& var = p.variables[*p.variable_index(name)];
-    if (!(v >= 0.0 && v <= var.upper - var.lower))
-      s.fail("min_width", fmt::format("'{}' = {} must lie in [0, {}] (the width of its range)", name, v, var.upper - var.lower));
-    if (o.fixed.count(name)) s.fail("min_width", fmt::format("'{}' is fixed and cannot have a minimum width", name));
-  }
-  for (const auto& [name, v] : o.weights)
-    if (!(v >= 0.0)) s.fail("weight", fmt::format("'{}' = {} must be >= 0", name, v));
-  std::string why;
-  if (!o.IsValid(&why)) s.fail("mode", why);
+// The box options and the step's own settings.
+BoxOptions read_box_step(const TomlReader& s, const Problem& p) {
+  BoxOptions o = read_box_options(s, p);
   s.count("space_samples", 0, 0, kMaxDesignCount);  // 0: skip
   const std::string on = s.string_or("on", "model");
   if (on != "model" && on != "surrogate") s.fail("on", fmt::format("unknown value '{}'; choose model or surrogate", on));
@@ -136,22 +80,6 @@ void check_box_name(const TomlReader& s, const char* key, const std::string& nam
   }
 }
 
-VerifyOptions read_verify_options(const TomlReader& s) {
-  VerifyOptions o;
-  o.samples = s.count("samples", 10000, 1, kMaxDesignCount);
-  const std::string method = s.string_or("method", "sobol");
-  const auto m = sampling_method_from_string(method);
-  if (!m) s.fail("method", fmt::format("unknown sampling method '{}'", method));
-  o.method = *m;
-  o.target_purity = unit_interval(s, "target_purity", o.target_purity);
-  o.confidence = unit_interval(s, "confidence", o.confidence);
-  o.worst_case_search = s.boolean_or("search", true);
-  o.space_samples = s.count("space_samples", 0, 0, kMaxDesignCount);
-  std::string why;
-  if (!o.IsValid(&why)) s.fail("samples", why);
-  return o;
-}
-
 std::string statement_line(const std::string& what, const Verification& v) {
   return fmt::format("  {}: {} of {} good, a >= {:.5f} at {:g} %; worst case {} ({} evaluations){}", what, v.good, v.samples,
                      v.statement.lower_bound, 100.0 * v.statement.confidence,
@@ -185,7 +113,7 @@ Problem as_seen_by(const Problem& p, const Model& surrogate, const std::string& 
 }
 
 StepResult run_box(StepContext& ctx) {
-  BoxOptions bo = read_box_options(ctx.settings, ctx.problem);
+  BoxOptions bo = read_box_step(ctx.settings, ctx.problem);
   bo.seed = ctx.seed;
   std::optional<Box> start;
   if (const auto name = ctx.settings.optional_string("start_box")) start = resolve_box(ctx, *name);
@@ -228,7 +156,7 @@ StepResult run_box(StepContext& ctx) {
     throw RuntimeError(fmt::format("no solution box: {} ({})", r.message, r.start.detail));
 
   std::optional<RetainedSpace> retained;
-  const auto space = ctx.settings.count("space_samples", 2000, 0, kMaxDesignCount);
+  const auto space = ctx.settings.count("space_samples", kDefaultSpaceSamples, 0, kMaxDesignCount);
   if (space > 0 && r.start.found)
     retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), space, derive_seed(ctx.seed, 77));
   Json box = box_json(p, r, bo, retained ? &*retained : nullptr);
@@ -313,9 +241,9 @@ StepResult run_verify_boxes(StepContext& ctx) {
 StepKind box_step() {
   return {"box",
           "compute the largest solution box (certified or probabilistic) and its component requirements",
-          kBoxKeys,
+          box_step_keys(),
           [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
-            read_box_options(s, lp.problem);
+            read_box_step(s, lp.problem);
             if (const auto name = s.optional_string("start_box")) check_box_name(s, "start_box", *name, lp.problem, earlier);
             if (s.string_or("on", "model") == "surrogate")
               require_earlier(s, earlier, "surrogate", "on = \"surrogate\" computes the box on its model");
@@ -326,7 +254,7 @@ StepKind box_step() {
 StepKind verify_step() {
   return {"verify",
           "verify a box on the model: fresh sample, purity bound and worst-case search",
-          kVerifyKeys,
+          verify_step_keys(),
           [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
             read_verify_options(s);
             check_box_name(s, "box", s.string_or("box", "computed"), lp.problem, earlier);
@@ -335,8 +263,7 @@ StepKind verify_step() {
 }
 
 StepKind verify_boxes_step() {
-  std::vector<std::string> keys = kVerifyKeys;
-  keys.erase(keys.begin());  // "box"
+  std::vector<std::string> keys = verify_option_keys();
   keys.push_back("boxes");
   return {"verify-boxes",
           "verify several boxes (default: every [box.NAME] of the problem) on the model",

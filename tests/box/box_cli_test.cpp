@@ -70,5 +70,18 @@ TEST(BoxCli, BadOptionsAreInputErrors) {
   EXPECT_NE(r.err.find("F9"), std::string::npos) << r.err;
   r = run_cli({"box", test::example("crash2d"), "--target-purity", "1.2", "-o", out});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("target purity"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--target-purity: must lie strictly between 0 and 1"), std::string::npos) << r.err;
+  // Each error names its own flag.
+  r = run_cli({"box", test::example("crash2d"), "--samples-per-iteration", "5", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--samples-per-iteration: must be 0 (automatic) or at least 10"), std::string::npos) << r.err;
+  r = run_cli({"box", test::example("crash2d"), "--min-width", "F9=1", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--min-width: unknown variable 'F9'"), std::string::npos) << r.err;
+  r = run_cli({"box", test::example("crash2d"), "--min-width", "F1=2e6", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--min-width: 'F1' = 2000000 must lie in [0, 900000]"), std::string::npos) << r.err;
+  r = run_cli({"verify", test::example("crash2d"), "--box", out, "--confidence", "1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--confidence: must lie strictly between 0 and 1"), std::string::npos) << r.err;
 }

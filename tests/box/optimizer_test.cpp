@@ -251,7 +251,7 @@ TEST(BoxOptimizer, InvalidOptionsAreInputErrors) {
   c.target_purity = 1.0;
   std::string why;
   EXPECT_FALSE(c.IsValid(&why));
-  EXPECT_NE(why.find("target purity"), std::string::npos);
+  EXPECT_NE(why.find("target_purity: "), std::string::npos) << why;
   EXPECT_THROW(BoxOptimizer(lp.problem, ev, c), InputError);
   BoxOptions d;
   d.min_growth_rate = 0.1;

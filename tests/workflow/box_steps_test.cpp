@@ -174,6 +174,12 @@ TEST(WorkflowBoxSteps, BadBoxSettingsAreInputErrorsNamingTheKey) {
       {"[[workflow.step]]\nkind = \"verify\"\nbox = \"analytic\"\nsamples = 0\n", "'verify'.samples: must be an integer from 1 to"},
       {"[[workflow.step]]\nkind = \"box\"\ntarget_purity = 1.5\n", "target_purity: must lie strictly between 0 and 1"},
       {"[[workflow.step]]\nkind = \"box\"\nfix = { F1 = 2e6 }\n", "lies outside its range"},
+      // Each error names its own key.
+      {"[[workflow.step]]\nkind = \"box\"\nsamples_per_iteration = 5\n", "'box'.samples_per_iteration: must be 0 (automatic) or at least 10"},
+      {"[[workflow.step]]\nkind = \"box\"\nweight = { F1 = -1 }\n", "'box'.weight: 'F1' = -1 must be a finite number >= 0"},
+      {"[[workflow.step]]\nkind = \"box\"\nmin_width = { F9 = 1 }\n", "'box'.min_width: unknown variable 'F9'"},
+      {"[[workflow.step]]\nkind = \"box\"\ntrim = \"best-of\"\n", "'box'.trim: unknown method 'best-of'; choose best, greedy, centre-first or classic"},
+      {"[[workflow.step]]\nkind = \"verify\"\nbox = \"analytic\"\nconfidence = 0\n", "'verify'.confidence: must lie strictly between 0 and 1"},
       {"[[workflow.step]]\nkind = \"verify\"\nbox = \"missing.json\"\n", "does not exist"},
       {"[[workflow.step]]\nkind = \"verify-boxes\"\nboxes = []\n", "is empty"},
   };

@@ -2,7 +2,9 @@
 // Options of the solution-box optimiser and of the worst-case search, as
 // plain structs with IsValid() (in the manner of Ceres); algorithms are enums
 // with string names (in the manner of NLopt). docs/solution-boxes.md explains
-// every option.
+// every option. Validate() is the one check of the options: it names the key
+// that is wrong (in its TOML spelling, box/options_file.hpp), so that the
+// problem file's reader and the CLI report it at the key or the flag.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -15,6 +17,18 @@
 #include "solspace/sampling/sampling.hpp"
 
 namespace solspace {
+
+struct Problem;
+
+// An invalid option: its key as a problem file spells it ("target_purity",
+// "fix", "worst_case.tolerance"; the field's name where no file sets it) and
+// what is wrong ("must lie strictly between 0 and 1, not 1.5").
+struct OptionError {
+  std::string key;
+  std::string message;
+
+  std::string text() const { return key + ": " + message; }
+};
 
 enum class BoxMode {
   certified,      // "certified": after the purity statement, a worst-case search finds no bad design in the box
@@ -60,6 +74,8 @@ struct WorstCaseOptions {
   // margins, one per pattern of faces they lie on), for the refinement.
   std::size_t critical_designs = 0;
 
+  // Keys are prefixed "worst_case.".
+  std::optional<OptionError> Validate() const;
   bool IsValid(std::string* why = nullptr) const;
 };
 
@@ -135,10 +151,26 @@ struct BoxOptions {
   // Called after every iteration (for progress output); may be empty.
   std::function<void(const BoxIteration&)> on_iteration;
 
+  // The options on their own; with the problem also the variables they name
+  // (known, fixed values and minimum widths within the design space).
+  std::optional<OptionError> Validate() const;
+  std::optional<OptionError> Validate(const Problem& problem) const;
+  // Validate() as "key: message".
   bool IsValid(std::string* why = nullptr) const;
   // The resolved automatic values for a problem of d variables.
   std::size_t samples_for(std::size_t d) const;
   std::size_t budget_for(std::size_t d) const;
 };
+
+// An algorithm named in a file or on the command line: an error at "mode" or
+// "trim" that lists the choices for a name that is none of them.
+std::optional<OptionError> parse_box_mode(std::string_view name, BoxMode& mode);
+std::optional<OptionError> parse_trim_method(std::string_view name, TrimMethod& trim);
+
+// `fix` given as variable names (`fix = ["F1"]`, `--fix F1`): each variable
+// held at its reference value. An error at the key "fix" for a name the
+// problem lacks.
+std::optional<OptionError> fix_at_reference(const Problem& problem, const std::vector<std::string>& names,
+                                            std::map<std::string, double>& fixed);
 
 }  // namespace solspace

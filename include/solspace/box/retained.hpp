@@ -35,6 +35,10 @@ struct RetainedSpace {
   std::vector<std::string> fixed_variables;  // held at the box's value in the space sample too
 };
 
+// Design-space samples for the estimate where `solspace box`, `solspace
+// verify` or the box step are not told otherwise.
+inline constexpr std::size_t kDefaultSpaceSamples = 2000;
+
 // `box_good_fraction`: the good fraction of a uniform sample in the box (the
 // purity sample or a verification sample).
 RetainedSpace estimate_retained_space(const Problem& problem, Evaluator& evaluator, const Box& box,

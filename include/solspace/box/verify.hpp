@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "solspace/box/options.hpp"
@@ -32,8 +33,14 @@ struct VerifyOptions {
   WorstCaseOptions worst_case;
   std::size_t space_samples = 0;  // design-space samples for the retained solution space; 0: not estimated
 
+  // Keys in their TOML spelling (box/options_file.hpp), as BoxOptions::Validate().
+  std::optional<OptionError> Validate() const;
   bool IsValid(std::string* why = nullptr) const;
 };
+
+// The sampling method named in a file or on the command line; an error at
+// "method" for a name that is none.
+std::optional<OptionError> parse_verify_method(std::string_view name, SamplingMethod& method);
 
 // The samples that violate one requirement, and where they lie.
 struct RequirementFailures {
