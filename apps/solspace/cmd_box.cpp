@@ -10,7 +10,7 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "solspace/box/optimizer.hpp"
-#include "solspace/box/report.hpp"
+#include "solspace/box/outputs.hpp"
 #include "solspace/box/retained.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"

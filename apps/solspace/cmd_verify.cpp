@@ -3,7 +3,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
-#include "solspace/box/report.hpp"
+#include "solspace/box/outputs.hpp"
 #include "solspace/box/verify.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"

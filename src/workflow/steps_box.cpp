@@ -15,7 +15,7 @@
 
 #include "solspace/box/optimizer.hpp"
 #include "solspace/box/options_file.hpp"
-#include "solspace/box/report.hpp"
+#include "solspace/box/outputs.hpp"
 #include "solspace/box/retained.hpp"
 #include "solspace/box/verify.hpp"
 #include "solspace/core/box_file.hpp"

@@ -8,7 +8,7 @@
 
 #include "analytic.hpp"
 #include "solspace/box/optimizer.hpp"
-#include "solspace/box/report.hpp"
+#include "solspace/box/outputs.hpp"
 #include "solspace/box/verify.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/csv.hpp"

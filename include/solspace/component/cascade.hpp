@@ -52,7 +52,10 @@ struct SystemBox {
 };
 SystemBox read_system_box(const std::string& path);
 
-struct ComponentRequirement {
+// A requirement on a component's QoI, cascaded from the range of the system
+// variable it is mapped to (the system's row is ComponentRequirementRow,
+// box/outputs.hpp).
+struct CascadedRequirement {
   std::string qoi;
   std::string unit;       // the component QoI's unit
   std::string variable;   // the system variable it comes from
@@ -64,7 +67,7 @@ struct ComponentRequirement {
 struct CascadeResult {
   std::string component;   // the component problem's name
   std::string system_box;  // the box file
-  std::vector<ComponentRequirement> requirements;
+  std::vector<CascadedRequirement> requirements;
   Json to_json() const;
   std::string to_csv() const;
   std::string table() const;  // plain text, for the terminal

@@ -1,4 +1,4 @@
-#include "solspace/box/report.hpp"
+#include "solspace/box/outputs.hpp"
 
 #include <cmath>
 
@@ -138,8 +138,8 @@ json verification_json(const Problem& p, const Verification& v) {
   return j;
 }
 
-std::vector<ComponentRequirement> component_requirements(const Problem& p, const Box& box) {
-  std::vector<ComponentRequirement> rows;
+std::vector<ComponentRequirementRow> component_requirements(const Problem& p, const Box& box) {
+  std::vector<ComponentRequirementRow> rows;
   for (std::size_t i = 0; i < p.variables.size(); ++i) {
     const auto& v = p.variables[i];
     const double range = v.upper - v.lower;

@@ -37,8 +37,10 @@ nlohmann::ordered_json worst_case_json(const Problem& problem, const WorstCaseRe
 nlohmann::ordered_json retained_json(const RetainedSpace& retained);
 nlohmann::ordered_json purity_json(const PurityStatement& purity);
 
-// One row of the component-requirements table.
-struct ComponentRequirement {
+// One row of the component-requirements table: a system variable's range in
+// the box, as the component team that designs it gets it (a cascade turns it
+// into a requirement on a component's QoI, component::CascadedRequirement).
+struct ComponentRequirementRow {
   std::size_t number = 0;  // 1-based, in variable order
   std::string variable;
   std::string description;
@@ -48,7 +50,7 @@ struct ComponentRequirement {
   double width_percent = 0.0;  // width as a percentage of the design-space range (100 for a fixed range of width 0)
 };
 
-std::vector<ComponentRequirement> component_requirements(const Problem& problem, const Box& box);
+std::vector<ComponentRequirementRow> component_requirements(const Problem& problem, const Box& box);
 // Columns: number, variable, description, unit, lower, upper, width_percent.
 std::string component_requirements_csv(const Problem& problem, const Box& box);
 
