@@ -104,7 +104,7 @@ int run_box(const BoxCliOptions& o) {
   write_json_file(o.output, box_json(p, r, bo, retained ? &*retained : nullptr));
   write_file_atomically(table, component_requirements_csv(p, r.box));
 
-  fmt::print("{}\n", r.summary.FullReport());
+  fmt::print("{}\n", r.FullReport());
   fmt::print("Component requirements:\n{}\n", requirements_text(p, r.box));
   if (retained) {
     if (std::isnan(retained->share))

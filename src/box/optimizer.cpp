@@ -132,9 +132,9 @@ class Run {
       w.local_starts = std::min<std::size_t>(w.local_starts, 1);
       w.local_evaluations = std::max<std::size_t>(1, (w.local_evaluations ? w.local_evaluations : 20 * (free_dims() + 1)) / 2);
     }
-    w.seed = derive_seed(o_.seed, kSearchStream + searches_);
+    w.seed = derive_seed(o_.seed, kSearchStream + r_.searches);
     if (o_.refine) w.critical_designs = std::min<std::size_t>(d_, 8);
-    ++searches_;
+    ++r_.searches;
     return w;
   }
 
@@ -176,12 +176,10 @@ class Run {
   std::size_t boxes_tested_ = 1;
   std::size_t certified_tested_ = 0;
   std::size_t held_back_ = 0;  // see left()
-  std::size_t searches_ = 0;
   // Points the worst-case searches found, with their margins' slopes: the
   // linear model the refinement rebalances the box with.
   std::vector<CriticalPoint> critical_;
   BoxResult r_;
-  BoxSummary s_;
   Clock::time_point t0_ = Clock::now();
 };
 
@@ -205,7 +203,7 @@ bool Run::start(const std::optional<Box>& start_box) {
     r_.start = find_start_design(p_, ev_, space_, p_.reference(), so, archive_, std::max<std::size_t>(1, budget_ / 4));
     box_ = Box(r_.start.design, r_.start.design);
   }
-  s_.start = {1, used(), seconds_since(t)};
+  r_.phases.start = {1, used(), seconds_since(t)};
   if (!r_.start.found) {
     r_.message = "no good design was found to start from: " + r_.start.detail;
     return false;
@@ -239,10 +237,10 @@ void Run::explore() {
     if (!overshoot) {
       const TrimResult trimmed =
           trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), settings_);
-      if (trimmed.cuts) ++s_.sample_trims;
+      if (trimmed.cuts) ++r_.sample_trims;
       if (trimmed.good_kept > 0) box_ = trimmed.box;
     } else {
-      ++s_.rollbacks;
+      ++r_.rollbacks;
     }
     rate = adapt_growth_rate(rate, good.size(), n, gs);
     record(BoxPhase::explore, n, good.size(), rate);
@@ -254,7 +252,7 @@ void Run::explore() {
       break;
     }
   }
-  s_.explore = {iterations, used() - e0, seconds_since(t)};
+  r_.phases.explore = {iterations, used() - e0, seconds_since(t)};
 }
 
 // Whether proving the statement on the current box would take more samples
@@ -290,7 +288,7 @@ void Run::consolidate() {
     for (auto k : shaping) (archive_.good(k) ? good : bad).push_back(k);
     if (o_.remember_bad_samples) bad = bad_to_exclude(box_, 0, i + 1);
     const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad), settings_);
-    if (trimmed.cuts) ++s_.sample_trims;
+    if (trimmed.cuts) ++r_.sample_trims;
     box_ = trimmed.box;
   };
   std::vector<std::size_t> purge;  // the samples read while purging the current box
@@ -342,7 +340,7 @@ void Run::consolidate() {
       break;
   }
   if (!testing) pool_.clear();
-  s_.consolidate = {iterations, used() - e0, seconds_since(t)};
+  r_.phases.consolidate = {iterations, used() - e0, seconds_since(t)};
 }
 
 bool Run::certify(BoxPhase phase) {
@@ -365,7 +363,6 @@ bool Run::certify(BoxPhase phase) {
     }
     const std::size_t before = archive_.size();
     r_.worst_case = find_worst_case(p_, ev_, box_, search_options(quick), &archive_, &archive_, left());
-    ++s_.searches;
     ++iterations;
     record(phase, archive_.size() - before, count_good(before, archive_.size()), 0.0);
     const WorstCaseResult& wc = r_.worst_case;
@@ -420,10 +417,10 @@ bool Run::certify(BoxPhase phase) {
     box_ = trimmed->box;
     quick = o_.quick_searches;
     r_.history.back().volume_fraction = volume_fraction(box_);
-    ++s_.violation_trims;
+    ++r_.violation_trims;
     pool_.clear();  // the box changed: the pool no longer applies
   }
-  BoxSummary::Phase& stats = phase == BoxPhase::refine ? s_.refine : s_.certify;
+  BoxResult::Phase& stats = phase == BoxPhase::refine ? r_.phases.refine : r_.phases.certify;
   stats.iterations += iterations;
   stats.evaluations += used() - e0;
   stats.seconds += seconds_since(t);
@@ -449,7 +446,7 @@ bool Run::precheck(Box& candidate) {
         x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = std::clamp(v, candidate.lower(i), candidate.upper(i));
       }
     const std::size_t first = evaluate_into(p_, ev_, x, archive_);
-    s_.refine.evaluations += static_cast<std::size_t>(x.rows());
+    r_.phases.refine.evaluations += static_cast<std::size_t>(x.rows());
     std::size_t worst = first;
     for (std::size_t i = first; i < archive_.size(); ++i)
       if (archive_.worst_margin(i) < archive_.worst_margin(worst)) worst = i;
@@ -472,7 +469,7 @@ bool Run::precheck(Box& candidate) {
 void Run::refine() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
-  const double refine_s0 = s_.refine.seconds;
+  const double refine_s0 = r_.phases.refine.seconds;
   // Keep enough for the fresh purity sample.
   const std::size_t reserve = samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_ + 1)) + n_;
   const std::size_t spend = left() > reserve ? static_cast<std::size_t>(o_.refine_share * static_cast<double>(left() - reserve)) : 0;
@@ -504,7 +501,7 @@ void Run::refine() {
     }
   }
   held_back_ = 0;
-  s_.refine.seconds = refine_s0 + seconds_since(t);
+  r_.phases.refine.seconds = refine_s0 + seconds_since(t);
 }
 
 void Run::pool_statement() { r_.purity = pool_purity(o_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_); }
@@ -516,13 +513,13 @@ bool Run::fresh_statement() {
   const std::size_t n = std::min(
       std::max(samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_)), n_), left());
   if (n > 0) {
-    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + s_.statement.iterations));
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + r_.phases.statement.iterations));
     pool_.clear();
     for (std::size_t i = evaluate_into(p_, ev_, x, archive_); i < archive_.size(); ++i) pool_.push_back(i);
   }
-  ++s_.statement.iterations;
-  s_.statement.evaluations += used() - e0;
-  s_.statement.seconds += seconds_since(t);
+  ++r_.phases.statement.iterations;
+  r_.phases.statement.evaluations += used() - e0;
+  r_.phases.statement.seconds += seconds_since(t);
   pool_statement();
   return r_.purity.good == r_.purity.samples;
 }
@@ -569,31 +566,15 @@ BoxResult Run::run(const std::optional<Box>& start_box) {
 }
 
 BoxResult Run::finish() {
+  r_.problem = p_.name;
+  for (const auto& q : p_.requirements) r_.requirement_ids.push_back(q.id);
   r_.box = box_.dims() ? box_ : space_;
+  r_.design_space = p_.design_space();
   r_.volume_fraction = volume_fraction(r_.box);
   r_.evaluations = used();
-  s_.problem = p_.name;
-  s_.mode = o_.mode;
-  for (const auto& v : p_.variables) {
-    s_.variables.push_back(v.name);
-    s_.units.push_back(v.unit);
-  }
-  for (const auto& q : p_.requirements) s_.requirement_ids.push_back(q.id);
-  s_.box = r_.box;
-  s_.design_space = p_.design_space();
-  s_.volume_fraction = r_.volume_fraction;
-  s_.start_method = r_.start.method;
-  s_.start_detail = r_.start.detail;
-  s_.purity = r_.purity;
-  s_.worst_case = r_.worst_case;
-  s_.evaluations = r_.evaluations;
-  s_.budget = budget_;
-  s_.samples_per_iteration = n_;
-  s_.seconds = seconds_since(t0_);
-  s_.certified = r_.certified;
-  s_.converged = r_.converged;
-  s_.message = r_.message;
-  r_.summary = s_;
+  r_.budget = budget_;
+  r_.samples_per_iteration = n_;
+  r_.seconds = seconds_since(t0_);
   return std::move(r_);
 }
 

@@ -90,8 +90,8 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
                                 {"evaluations", h.evaluations}});
   if (retained) j["retained_solution_space"] = retained_json(*retained);
   json opt;
-  opt["samples_per_iteration"] = r.summary.samples_per_iteration;
-  opt["budget"] = r.summary.budget;
+  opt["samples_per_iteration"] = r.samples_per_iteration;
+  opt["budget"] = r.budget;
   opt["target_purity"] = o.target_purity;
   opt["confidence"] = o.confidence;
   opt["growth_rate"] = json{{"initial", o.initial_growth_rate}, {"min", o.min_growth_rate}, {"max", o.max_growth_rate}};

@@ -16,7 +16,7 @@ std::string purity_text(const PurityStatement& p) {
   return s;
 }
 
-std::string worst_text(const BoxSummary& s) {
+std::string worst_text(const BoxResult& s) {
   const WorstCaseResult& w = s.worst_case;
   if (!w.found()) return "none examined";
   std::string req = w.requirement < s.requirement_ids.size() ? s.requirement_ids[w.requirement] : std::string();
@@ -31,7 +31,7 @@ std::string worst_text(const BoxSummary& s) {
 
 }  // namespace
 
-std::string BoxSummary::BriefReport() const {
+std::string BoxResult::BriefReport() const {
   std::string status;
   if (mode == BoxMode::certified) status = certified ? "certified" : "NOT certified";
   else status = converged ? "purity statement holds" : "purity statement NOT met";
@@ -39,21 +39,21 @@ std::string BoxSummary::BriefReport() const {
                      status, volume_fraction, evaluations, seconds, purity_text(purity));
 }
 
-std::string BoxSummary::FullReport() const {
+std::string BoxResult::FullReport() const {
   std::string out = fmt::format("Solution box: {}\n", problem);
   out += fmt::format("  mode                   {}\n", to_string(mode));
-  out += fmt::format("  start                  {} ({})\n", start_method, start_detail);
+  out += fmt::format("  start                  {} ({})\n", start.method, start.detail);
   out += fmt::format("  {:<12} {:>10} {:>12} {:>10}\n", "phase", "iterations", "evaluations", "seconds");
   auto row = [&](const char* name, const Phase& p) {
     if (p.iterations == 0 && p.evaluations == 0) return;
     out += fmt::format("  {:<12} {:>10} {:>12} {:>10.3f}\n", name, p.iterations, p.evaluations, p.seconds);
   };
-  row("start", start);
-  row("explore", explore);
-  row("consolidate", consolidate);
-  row("certify", certify);
-  row("refine", refine);
-  row("statement", statement);
+  row("start", phases.start);
+  row("explore", phases.explore);
+  row("consolidate", phases.consolidate);
+  row("certify", phases.certify);
+  row("refine", phases.refine);
+  row("statement", phases.statement);
   out += fmt::format("  {:<12} {:>10} {:>12} {:>10.3f}   (budget {}, {} samples per iteration)\n", "total", "", evaluations,
                      seconds, budget, samples_per_iteration);
   out += fmt::format("  trims                  {} against bad samples, {} against violations; {} worst-case searches; "

@@ -279,12 +279,12 @@ TEST(BoxOptimizer, HistoryAndSummaryDescribeTheRun) {
   EXPECT_TRUE(consolidate);
   EXPECT_TRUE(certify);
   EXPECT_LE(h.back().evaluations, r.result.evaluations);
-  const std::string brief = r.result.summary.BriefReport();
+  const std::string brief = r.result.BriefReport();
   EXPECT_NE(brief.find("certified"), std::string::npos) << brief;
-  const std::string full = r.result.summary.FullReport();
+  EXPECT_NE(brief.find(std::to_string(r.result.evaluations) + " evaluations"), std::string::npos) << brief;
+  const std::string full = r.result.FullReport();
   EXPECT_NE(full.find("explore"), std::string::npos) << full;
   EXPECT_NE(full.find("no violation found"), std::string::npos) << full;
-  EXPECT_EQ(r.result.summary.evaluations, r.result.evaluations);
 }
 
 TEST(BoxOptimizer, LocalSearchFindsAStartWhereSamplingCannot) {

@@ -43,60 +43,49 @@ struct BoxIteration {
   std::size_t evaluations = 0;   // all evaluations so far
 };
 
-// A human-readable account of a run (in the manner of Ceres' Solver::Summary).
-struct BoxSummary {
+// What a run found, and an account of how (in the manner of Ceres'
+// Solver::Summary: BriefReport(), FullReport()).
+struct BoxResult {
   struct Phase {
     std::size_t iterations = 0;
     std::size_t evaluations = 0;
     double seconds = 0.0;
   };
-  std::string problem;
+  // "statement": the fresh purity samples of certified mode.
+  struct Phases {
+    Phase start, explore, consolidate, certify, refine, statement;
+  };
+
+  std::string problem;                       // the problem's name
+  std::vector<std::string> requirement_ids;  // in the problem's order, for the reports
   BoxMode mode = BoxMode::certified;
-  std::vector<std::string> variables;
-  std::vector<std::string> units;
-  std::vector<std::string> requirement_ids;
+  std::uint64_t seed = 1;
   Box box;
   Box design_space;
-  double volume_fraction = 0.0;
-  std::string start_method;
-  std::string start_detail;
-  Phase start, explore, consolidate, certify, refine, statement;
-  std::size_t sample_trims = 0;      // trims against bad samples
-  std::size_t rollbacks = 0;         // exploration iterations undone after an overshoot
-  std::size_t violation_trims = 0;   // trims against violations the worst-case search found
-  std::size_t searches = 0;          // worst-case searches
-  PurityStatement purity;
-  WorstCaseResult worst_case;
-  std::size_t evaluations = 0;
-  std::size_t budget = 0;
-  std::size_t samples_per_iteration = 0;
-  double seconds = 0.0;
-  bool certified = false;
-  bool converged = false;
-  std::string message;
-
-  std::string BriefReport() const;  // one line
-  std::string FullReport() const;   // several lines: phases, statement, worst case
-};
-
-struct BoxResult {
-  Box box;
-  BoxMode mode = BoxMode::certified;
-  double volume_fraction = 0.0;  // box volume / design-space volume
+  double volume_fraction = 0.0;  // box volume / design-space volume (of the variables not fixed)
   PurityStatement purity;
   // Certified mode: the final worst-case search. Probabilistic mode: the worst
   // design of the purity sample (searched = false).
   WorstCaseResult worst_case;
-  std::size_t evaluations = 0;
   StartResult start;
   std::vector<BoxIteration> history;
+  Phases phases;
+  std::size_t sample_trims = 0;      // trims against bad samples
+  std::size_t rollbacks = 0;         // exploration iterations undone after an overshoot
+  std::size_t violation_trims = 0;   // trims against violations the worst-case search found
+  std::size_t searches = 0;          // worst-case searches
+  std::size_t evaluations = 0;
+  std::size_t budget = 0;
+  std::size_t samples_per_iteration = 0;
+  double seconds = 0.0;
   // certified: the final worst-case search found no violation; converged:
   // the run reached its statement within the budget.
   bool certified = false;
   bool converged = false;
   std::string message;  // why a run did not converge, or "" when it did
-  std::uint64_t seed = 1;
-  BoxSummary summary;
+
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // several lines: phases, statement, worst case
 };
 
 class BoxOptimizer {
