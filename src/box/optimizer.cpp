@@ -41,30 +41,35 @@ constexpr std::uint64_t kSearchStream = 3'000'000;
 // One run of the optimiser: the state shared by its phases.
 class Run {
  public:
-  Run(const Problem& p, Evaluator& ev, const BoxOptions& o)
-      : p_(p), ev_(ev), o_(o), d_(p.dims()), archive_(p.dims(), p.requirements.size()), ev0_(ev.evaluations()) {
-    space_ = p.design_space();
-    settings_.method = o.trim;
-    settings_.weights.assign(d_, 1.0);
-    settings_.min_widths.assign(d_, 0.0);
-    settings_.frozen.assign(d_, false);
-    for (const auto& [name, v] : o.fixed) {
-      const std::size_t i = *p.variable_index(name);
+  Run(const Problem& problem, Evaluator& evaluator, const BoxOptions& options)
+      : problem_(problem),
+        evaluator_(evaluator),
+        options_(options),
+        dims_(problem.dims()),
+        archive_(problem.dims(), problem.requirements.size()),
+        evaluations_before_(evaluator.evaluations()) {
+    space_ = problem.design_space();
+    trim_settings_.method = options.trim;
+    trim_settings_.weights.assign(dims_, 1.0);
+    trim_settings_.min_widths.assign(dims_, 0.0);
+    trim_settings_.frozen.assign(dims_, false);
+    for (const auto& [name, v] : options.fixed) {
+      const std::size_t i = *problem.variable_index(name);
       space_.set(i, v, v);
-      settings_.frozen[i] = true;
+      trim_settings_.frozen[i] = true;
     }
-    for (const auto& [name, w] : o.min_widths) settings_.min_widths[*p.variable_index(name)] = w;
-    for (const auto& [name, w] : o.weights) settings_.weights[*p.variable_index(name)] = w;
-    n_ = o.samples_for(d_);
-    budget_ = o.budget_for(d_);
-    r_.mode = o.mode;
-    r_.seed = o.seed;
+    for (const auto& [name, w] : options.min_widths) trim_settings_.min_widths[*problem.variable_index(name)] = w;
+    for (const auto& [name, w] : options.weights) trim_settings_.weights[*problem.variable_index(name)] = w;
+    batch_ = options.samples_for(dims_);
+    budget_ = options.budget_for(dims_);
+    result_.mode = options.mode;
+    result_.seed = options.seed;
   }
 
   BoxResult run(const std::optional<Box>& start_box);
 
  private:
-  std::size_t used() const { return ev_.evaluations() - ev0_; }
+  std::size_t used() const { return evaluator_.evaluations() - evaluations_before_; }
   // Evaluations the current phase may still use; `held_back_` keeps the
   // refinement's searches from eating the final statement's sample.
   std::size_t left() const { return budget_ > used() + held_back_ ? budget_ - used() - held_back_ : 0; }
@@ -72,31 +77,31 @@ class Run {
   double volume_fraction(const Box& b) const { return b.volume_fraction(space_); }
   std::size_t free_dims() const {
     std::size_t n = 0;
-    for (std::size_t i = 0; i < d_; ++i) n += space_.width(i) > 0.0;
+    for (std::size_t i = 0; i < dims_; ++i) n += space_.width(i) > 0.0;
     return n;
   }
   // The geometric-mean edge relative to the design space, over the weighted free variables.
   double mean_log_edge(const Box& b) const {
     double s = 0.0, w = 0.0;
-    for (std::size_t i = 0; i < d_; ++i) {
-      if (settings_.is_frozen(i) || settings_.weight(i) == 0.0) continue;
-      const double range = p_.variables[i].upper - p_.variables[i].lower;
-      s += settings_.weight(i) * std::log(std::max(b.width(i), 1e-300) / (range > 0.0 ? range : 1.0));
-      w += settings_.weight(i);
+    for (std::size_t i = 0; i < dims_; ++i) {
+      if (trim_settings_.is_frozen(i) || trim_settings_.weight(i) == 0.0) continue;
+      const double range = problem_.variables[i].upper - problem_.variables[i].lower;
+      s += trim_settings_.weight(i) * std::log(std::max(b.width(i), 1e-300) / (range > 0.0 ? range : 1.0));
+      w += trim_settings_.weight(i);
     }
     return w > 0.0 ? s / w : 0.0;
   }
   void record(BoxPhase phase, std::size_t samples, std::size_t good, double growth) {
     BoxIteration it;
-    it.iteration = r_.history.size() + 1;
+    it.iteration = result_.history.size() + 1;
     it.phase = phase;
     it.volume_fraction = volume_fraction(box_);
     it.good_fraction = samples ? static_cast<double>(good) / static_cast<double>(samples) : 0.0;
     it.growth_rate = growth;
     it.samples = samples;
     it.evaluations = used();
-    r_.history.push_back(it);
-    if (o_.on_iteration) o_.on_iteration(it);
+    result_.history.push_back(it);
+    if (options_.on_iteration) options_.on_iteration(it);
   }
   std::size_t count_good(std::size_t first, std::size_t last) const {
     std::size_t m = 0;
@@ -112,29 +117,29 @@ class Run {
   std::vector<std::size_t> bad_to_exclude(const Box& box, std::size_t first_current,
                                           std::size_t end = std::numeric_limits<std::size_t>::max()) const {
     std::vector<std::size_t> bad;
-    for (auto i : archive_.inside(box, o_.remember_bad_samples ? 0 : first_current))
+    for (auto i : archive_.inside(box, options_.remember_bad_samples ? 0 : first_current))
       if (i < end && !archive_.good(i)) bad.push_back(i);
     return bad;
   }
   PurityStatement pool_purity(std::size_t boxes_tested) const {
     std::size_t good = 0;
-    for (auto i : pool_) good += archive_.good(i) ? 1 : 0;
-    return purity_statement(good, pool_.size(), o_.target_purity, o_.confidence, boxes_tested);
+    for (auto i : purity_pool_) good += archive_.good(i) ? 1 : 0;
+    return purity_statement(good, purity_pool_.size(), options_.target_purity, options_.confidence, boxes_tested);
   }
   bool hopeless(const PurityStatement& st) const;
   // `quick`: while the box still holds violations they are easy to find, so
   // fewer corners and one short local search suffice to find the next one;
   // only a full search may certify.
   WorstCaseOptions search_options(bool quick = false) {
-    WorstCaseOptions w = o_.worst_case;
+    WorstCaseOptions w = options_.worst_case;
     if (quick) {
       w.max_corners = std::min<std::size_t>(w.max_corners, 64);
       w.local_starts = std::min<std::size_t>(w.local_starts, 1);
       w.local_evaluations = std::max<std::size_t>(1, (w.local_evaluations ? w.local_evaluations : 20 * (free_dims() + 1)) / 2);
     }
-    w.seed = derive_seed(o_.seed, kSearchStream + r_.searches);
-    if (o_.refine) w.critical_designs = std::min<std::size_t>(d_, 8);
-    ++r_.searches;
+    w.seed = derive_seed(options_.seed, kSearchStream + result_.searches);
+    if (options_.refine) w.critical_designs = std::min<std::size_t>(dims_, 8);
+    ++result_.searches;
     return w;
   }
 
@@ -150,27 +155,27 @@ class Run {
                     std::vector<double> slope = {}) {
     if (margins.empty()) return;
     const auto req = static_cast<std::size_t>(std::min_element(margins.begin(), margins.end()) - margins.begin());
-    if (slope.empty()) slope = margin_slope(p_, ev_, box_, x, margins, req, &archive_);
+    if (slope.empty()) slope = margin_slope(problem_, evaluator_, box_, x, margins, req, &archive_);
     critical_.push_back({x, face_sides(box_, x), worst, std::move(slope)});
   }
   bool precheck(Box& candidate);
   void pool_statement();
   BoxResult finish();
 
-  const Problem& p_;
-  Evaluator& ev_;
-  const BoxOptions& o_;
-  std::size_t d_;
-  DesignArchive archive_;
-  std::size_t ev0_;
+  const Problem& problem_;
+  Evaluator& evaluator_;
+  const BoxOptions& options_;
+  std::size_t dims_;             // the problem's variables
+  DesignArchive archive_;        // every design this run evaluated, with its margins
+  std::size_t evaluations_before_;  // the evaluator's count when the run began (see used())
   Box space_;  // the design space with fixed variables collapsed
-  TrimSettings settings_;
-  std::size_t n_ = 0;
-  std::size_t budget_ = 0;
-  Box box_;
+  TrimSettings trim_settings_;   // fixed variables, minimum widths and weights by index
+  std::size_t batch_ = 0;        // designs sampled per iteration
+  std::size_t budget_ = 0;       // evaluations the run may use
+  Box box_;                      // the current box
   // The purity pool: archive rows drawn uniformly in box_ that did not shape
   // it (empty when the box changed since).
-  std::vector<std::size_t> pool_;
+  std::vector<std::size_t> purity_pool_;
   // The boxes whose purity was tested in turn, counting the current one: in
   // consolidation, and (certified mode, separately) after certification.
   std::size_t boxes_tested_ = 1;
@@ -179,33 +184,33 @@ class Run {
   // Points the worst-case searches found, with their margins' slopes: the
   // linear model the refinement rebalances the box with.
   std::vector<CriticalPoint> critical_;
-  BoxResult r_;
-  Clock::time_point t0_ = Clock::now();
+  BoxResult result_;  // filled as the phases go; finish() completes it
+  Clock::time_point started_ = Clock::now();
 };
 
 
 bool Run::start(const std::optional<Box>& start_box) {
   const auto t = Clock::now();
   if (start_box) {
-    if (start_box->dims() != d_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box->dims(), d_));
+    if (start_box->dims() != dims_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box->dims(), dims_));
     box_ = start_box->intersection(space_);
-    for (std::size_t i = 0; i < d_; ++i)
-      if (settings_.is_frozen(i)) box_.set(i, space_.lower(i), space_.upper(i));
+    for (std::size_t i = 0; i < dims_; ++i)
+      if (trim_settings_.is_frozen(i)) box_.set(i, space_.lower(i), space_.upper(i));
     if (!box_.is_valid()) throw InputError("start box: it does not overlap the design space");
-    r_.start.design = box_.center();
-    r_.start.found = true;
-    r_.start.method = "start box";
-    r_.start.detail = "exploration starts from the given box";
+    result_.start.design = box_.center();
+    result_.start.found = true;
+    result_.start.method = "start box";
+    result_.start.detail = "exploration starts from the given box";
   } else {
     StartOptions so;
-    so.seed = derive_seed(o_.seed, kStartStream);
-    so.local_optimizer = o_.worst_case.local_optimizer;
-    r_.start = find_start_design(p_, ev_, space_, p_.reference(), so, archive_, std::max<std::size_t>(1, budget_ / 4));
-    box_ = Box(r_.start.design, r_.start.design);
+    so.seed = derive_seed(options_.seed, kStartStream);
+    so.local_optimizer = options_.worst_case.local_optimizer;
+    result_.start = find_start_design(problem_, evaluator_, space_, problem_.reference(), so, archive_, std::max<std::size_t>(1, budget_ / 4));
+    box_ = Box(result_.start.design, result_.start.design);
   }
-  r_.phases.start = {1, used(), seconds_since(t)};
-  if (!r_.start.found) {
-    r_.message = "no good design was found to start from: " + r_.start.detail;
+  result_.phases.start = {1, used(), seconds_since(t)};
+  if (!result_.start.found) {
+    result_.message = "no good design was found to start from: " + result_.start.detail;
     return false;
   }
   return true;
@@ -214,17 +219,17 @@ bool Run::start(const std::optional<Box>& start_box) {
 void Run::explore() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
-  const GrowthSettings gs{o_.min_growth_rate, o_.max_growth_rate, o_.target_good_fraction};
-  const auto explore_budget = static_cast<std::size_t>(o_.exploration_share * static_cast<double>(budget_));
-  double rate = o_.initial_growth_rate;
+  const GrowthSettings gs{options_.min_growth_rate, options_.max_growth_rate, options_.target_good_fraction};
+  const auto explore_budget = static_cast<std::size_t>(options_.exploration_share * static_cast<double>(budget_));
+  double rate = options_.initial_growth_rate;
   double best_edge = -std::numeric_limits<double>::infinity();
   std::size_t stall = 0, iterations = 0;
-  while (used() < explore_budget && r_.history.size() < o_.max_iterations) {
-    const std::size_t n = std::min(n_, left());
+  while (used() < explore_budget && result_.history.size() < options_.max_iterations) {
+    const std::size_t n = std::min(batch_, left());
     if (n == 0) break;
-    const Box grown = grow_box(box_, space_, rate, settings_.frozen);
-    const Matrix x = sample_box(o_.exploration_sampling, grown, n, derive_seed(o_.seed, kExploreStream + iterations));
-    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+    const Box grown = grow_box(box_, space_, rate, trim_settings_.frozen);
+    const Matrix x = sample_box(options_.exploration_sampling, grown, n, derive_seed(options_.seed, kExploreStream + iterations));
+    const std::size_t first = evaluate_into(problem_, evaluator_, x, archive_);
     ++iterations;
     std::vector<std::size_t> good, bad;
     split(first, archive_.size(), good, bad);
@@ -233,26 +238,26 @@ void Run::explore() {
     // grow less (the bad samples are remembered). At the smallest rate, or
     // when the trim keeps no good sample, there is nothing better to do.
     const double good_fraction = static_cast<double>(good.size()) / static_cast<double>(n);
-    const bool overshoot = good_fraction < o_.overshoot_fraction * o_.target_good_fraction && rate > o_.min_growth_rate;
+    const bool overshoot = good_fraction < options_.overshoot_fraction * options_.target_good_fraction && rate > options_.min_growth_rate;
     if (!overshoot) {
       const TrimResult trimmed =
-          trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), settings_);
-      if (trimmed.cuts) ++r_.sample_trims;
+          trim_box(grown, archive_.designs(good), archive_.designs(bad_to_exclude(grown, first)), trim_settings_);
+      if (trimmed.cuts) ++result_.sample_trims;
       if (trimmed.good_kept > 0) box_ = trimmed.box;
     } else {
-      ++r_.rollbacks;
+      ++result_.rollbacks;
     }
     rate = adapt_growth_rate(rate, good.size(), n, gs);
     record(BoxPhase::explore, n, good.size(), rate);
     const double edge = mean_log_edge(box_);
-    if (edge > best_edge + std::log1p(o_.stall_growth)) {
+    if (edge > best_edge + std::log1p(options_.stall_growth)) {
       best_edge = edge;
       stall = 0;
-    } else if (++stall >= o_.stall_iterations) {
+    } else if (++stall >= options_.stall_iterations) {
       break;
     }
   }
-  r_.phases.explore = {iterations, used() - e0, seconds_since(t)};
+  result_.phases.explore = {iterations, used() - e0, seconds_since(t)};
 }
 
 // Whether proving the statement on the current box would take more samples
@@ -264,38 +269,38 @@ void Run::explore() {
 bool Run::hopeless(const PurityStatement& st) const {
   const double n = static_cast<double>(st.samples);
   const double b = (static_cast<double>(st.samples - st.good) + 1.0) / (n + 2.0);
-  const double gap = (1.0 - o_.target_purity) - b;
+  const double gap = (1.0 - options_.target_purity) - b;
   if (!(gap > 0.0)) return true;
   const double z = std::sqrt(2.0) * boost::math::erf_inv(2.0 * st.required - 1.0);
   const double needed = z * z * b * (1.0 - b) / (gap * gap);
-  return needed - n > o_.proof_effort * static_cast<double>(samples_for_statement(o_.target_purity, st.required));
+  return needed - n > options_.proof_effort * static_cast<double>(samples_for_statement(options_.target_purity, st.required));
 }
 
 void Run::consolidate() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
   std::size_t iterations = 0;
-  pool_.clear();
+  purity_pool_.clear();
   // Two stages alternate. Purging trims at every bad sample and tests
   // nothing, so it spends none of the error 1 - C; after a batch's worth of
   // consecutive good samples the box looks clean, and testing starts on
   // fresh samples. A test that turns hopeless trims and purges again.
-  const std::size_t purge_run = n_;
+  const std::size_t purge_run = batch_;
   bool testing = false, accepted = false;
   std::size_t clean_run = 0;
   auto trim_at = [&](std::size_t i, const std::vector<std::size_t>& shaping) {
     std::vector<std::size_t> good, bad;
     for (auto k : shaping) (archive_.good(k) ? good : bad).push_back(k);
-    if (o_.remember_bad_samples) bad = bad_to_exclude(box_, 0, i + 1);
-    const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad), settings_);
-    if (trimmed.cuts) ++r_.sample_trims;
+    if (options_.remember_bad_samples) bad = bad_to_exclude(box_, 0, i + 1);
+    const TrimResult trimmed = trim_box(box_, archive_.designs(good), archive_.designs(bad), trim_settings_);
+    if (trimmed.cuts) ++result_.sample_trims;
     box_ = trimmed.box;
   };
   std::vector<std::size_t> purge;  // the samples read while purging the current box
-  while (!accepted && left() > 0 && r_.history.size() < o_.max_iterations) {
-    const std::size_t n = std::min(n_, left());
-    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kConsolidateStream + iterations));
-    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
+  while (!accepted && left() > 0 && result_.history.size() < options_.max_iterations) {
+    const std::size_t n = std::min(batch_, left());
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(options_.seed, kConsolidateStream + iterations));
+    const std::size_t first = evaluate_into(problem_, evaluator_, x, archive_);
     ++iterations;
     const std::size_t batch_good = count_good(first, archive_.size());
     // The batch is read in sample order. A trim uses only the samples read so
@@ -306,9 +311,9 @@ void Run::consolidate() {
       if (!testing) {
         purge.push_back(i);
         if (archive_.good(i)) {
-          if (++clean_run >= purge_run && o_.mode == BoxMode::probabilistic) {
+          if (++clean_run >= purge_run && options_.mode == BoxMode::probabilistic) {
             testing = true;
-            pool_.clear();
+            purity_pool_.clear();
           }
         } else {
           trim_at(i, purge);
@@ -317,16 +322,16 @@ void Run::consolidate() {
         }
         continue;
       }
-      pool_.push_back(i);
+      purity_pool_.push_back(i);
       const PurityStatement st = pool_purity(boxes_tested_);
       if (st.holds()) {
         accepted = true;
       } else if (!archive_.good(i) && hopeless(st)) {
-        trim_at(i, pool_);
+        trim_at(i, purity_pool_);
         // Every box tested spends part of the error 1 - C, also one given up
         // early: its test ran (and failed) on the way.
         ++boxes_tested_;
-        pool_.clear();
+        purity_pool_.clear();
         purge.clear();
         testing = false;
         clean_run = 0;
@@ -335,12 +340,12 @@ void Run::consolidate() {
     record(BoxPhase::consolidate, n, batch_good, 0.0);
     // In certified mode the worst-case search decides the box and a fresh
     // sample gives the statement; a clean batch is enough to hand over.
-    if (o_.mode == BoxMode::certified && o_.certified_consolidation &&
-        (batch_good == n || iterations >= o_.certified_consolidation))
+    if (options_.mode == BoxMode::certified && options_.certified_consolidation &&
+        (batch_good == n || iterations >= options_.certified_consolidation))
       break;
   }
-  if (!testing) pool_.clear();
-  r_.phases.consolidate = {iterations, used() - e0, seconds_since(t)};
+  if (!testing) purity_pool_.clear();
+  result_.phases.consolidate = {iterations, used() - e0, seconds_since(t)};
 }
 
 bool Run::certify(BoxPhase phase) {
@@ -358,28 +363,28 @@ bool Run::certify(BoxPhase phase) {
   bool quick = false;  // the first search is a full one: the box may be clean
   for (;;) {
     if (left() == 0) {
-      r_.message = "the evaluation budget was spent before the worst-case search found no violation";
+      result_.message = "the evaluation budget was spent before the worst-case search found no violation";
       break;
     }
     const std::size_t before = archive_.size();
-    r_.worst_case = find_worst_case(p_, ev_, box_, search_options(quick), &archive_, &archive_, left());
+    result_.worst_case = find_worst_case(problem_, evaluator_, box_, search_options(quick), &archive_, &archive_, left());
     ++iterations;
     record(phase, archive_.size() - before, count_good(before, archive_.size()), 0.0);
-    const WorstCaseResult& wc = r_.worst_case;
+    const WorstCaseResult& wc = result_.worst_case;
     if (!wc.violates && quick && !wc.budget_exhausted) {
       quick = false;  // the quick search is clean: the full search decides
       continue;
     }
     if (!wc.violates) {
       if (wc.budget_exhausted) {
-        r_.message = "the evaluation budget ran out during the worst-case search";
+        result_.message = "the evaluation budget ran out during the worst-case search";
         break;
       }
       // The tightest points of a certified box tell the refinement which
       // faces cannot move freely.
-      if (o_.refine)
+      if (options_.refine)
         for (const auto& c : wc.critical)
-          if (left() > d_) add_critical(c.design, c.margins, c.worst_margin);
+          if (left() > dims_) add_critical(c.design, c.margins, c.worst_margin);
       ok = true;
       break;
     }
@@ -393,34 +398,34 @@ bool Run::certify(BoxPhase phase) {
     else
       overshoot = std::max(0.1, 0.5 * overshoot);
     previous_margin = wc.failed ? std::numeric_limits<double>::quiet_NaN() : wc.worst_margin;
-    if (o_.slope_trim && !wc.failed && wc.requirement < p_.requirements.size() && left() >= d_) {
-      auto slope = margin_slope(p_, ev_, box_, wc.design, wc.margins, wc.requirement, &archive_);
-      trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, settings_, overshoot);
+    if (options_.slope_trim && !wc.failed && wc.requirement < problem_.requirements.size() && left() >= dims_) {
+      auto slope = margin_slope(problem_, evaluator_, box_, wc.design, wc.margins, wc.requirement, &archive_);
+      trimmed = trim_against_violation(box_, wc.design, wc.worst_margin, slope, trim_settings_, overshoot);
       add_critical(wc.design, wc.margins, wc.worst_margin, std::move(slope));
     }
     if (!trimmed) {
-      std::vector<double> slope(d_, 0.0);
+      std::vector<double> slope(dims_, 0.0);
       std::size_t faces = 0;
-      for (std::size_t i = 0; i < d_; ++i) {
+      for (std::size_t i = 0; i < dims_; ++i) {
         const double w = box_.width(i);
         if (!(w > 0.0)) continue;
         if (std::fabs(wc.design[i] - box_.upper(i)) <= kInteriorTolerance * w) slope[i] = -1.0 / w, ++faces;
         else if (std::fabs(wc.design[i] - box_.lower(i)) <= kInteriorTolerance * w) slope[i] = 1.0 / w, ++faces;
       }
       trimmed = trim_against_violation(box_, wc.design, -0.01 * static_cast<double>(std::max<std::size_t>(faces, 1)),
-                                       slope, settings_, overshoot - 0.1);
+                                       slope, trim_settings_, overshoot - 0.1);
     }
     if (!trimmed) {
-      r_.message = "the worst-case search found a violation that no allowed trim can exclude (fixed variables or minimum widths)";
+      result_.message = "the worst-case search found a violation that no allowed trim can exclude (fixed variables or minimum widths)";
       break;
     }
     box_ = trimmed->box;
-    quick = o_.quick_searches;
-    r_.history.back().volume_fraction = volume_fraction(box_);
-    ++r_.violation_trims;
-    pool_.clear();  // the box changed: the pool no longer applies
+    quick = options_.quick_searches;
+    result_.history.back().volume_fraction = volume_fraction(box_);
+    ++result_.violation_trims;
+    purity_pool_.clear();  // the box changed: the pool no longer applies
   }
-  BoxResult::Phase& stats = phase == BoxPhase::refine ? r_.phases.refine : r_.phases.certify;
+  BoxResult::Phase& stats = phase == BoxPhase::refine ? result_.phases.refine : result_.phases.certify;
   stats.iterations += iterations;
   stats.evaluations += used() - e0;
   stats.seconds += seconds_since(t);
@@ -435,18 +440,18 @@ bool Run::certify(BoxPhase phase) {
 // Returns false when the candidate had to be given up.
 bool Run::precheck(Box& candidate) {
   for (int attempt = 0; attempt < 4; ++attempt) {
-    if (critical_.empty() || left() < critical_.size() + d_) return true;
-    Matrix x(static_cast<Eigen::Index>(critical_.size()), static_cast<Eigen::Index>(d_));
+    if (critical_.empty() || left() < critical_.size() + dims_) return true;
+    Matrix x(static_cast<Eigen::Index>(critical_.size()), static_cast<Eigen::Index>(dims_));
     for (std::size_t k = 0; k < critical_.size(); ++k)
-      for (std::size_t i = 0; i < d_; ++i) {
+      for (std::size_t i = 0; i < dims_; ++i) {
         const auto& c = critical_[k];
         double v = c.design[i];
         if (c.sides[i] == FaceSide::lower) v = candidate.lower(i);
         else if (c.sides[i] == FaceSide::upper) v = candidate.upper(i);
         x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = std::clamp(v, candidate.lower(i), candidate.upper(i));
       }
-    const std::size_t first = evaluate_into(p_, ev_, x, archive_);
-    r_.phases.refine.evaluations += static_cast<std::size_t>(x.rows());
+    const std::size_t first = evaluate_into(problem_, evaluator_, x, archive_);
+    result_.phases.refine.evaluations += static_cast<std::size_t>(x.rows());
     std::size_t worst = first;
     for (std::size_t i = first; i < archive_.size(); ++i)
       if (archive_.worst_margin(i) < archive_.worst_margin(worst)) worst = i;
@@ -459,7 +464,7 @@ bool Run::precheck(Box& candidate) {
     box_ = candidate;  // the point lies on the candidate's faces
     add_critical(point, std::vector<double>(m.begin(), m.end()), archive_.worst_margin(worst));
     box_ = saved;
-    const auto trimmed = trim_against_violation(candidate, point, critical_.back().margin, critical_.back().slope, settings_);
+    const auto trimmed = trim_against_violation(candidate, point, critical_.back().margin, critical_.back().slope, trim_settings_);
     if (!trimmed) return false;
     candidate = trimmed->box;
   }
@@ -469,94 +474,94 @@ bool Run::precheck(Box& candidate) {
 void Run::refine() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
-  const double refine_s0 = r_.phases.refine.seconds;
+  const double refine_s0 = result_.phases.refine.seconds;
   // Keep enough for the fresh purity sample.
-  const std::size_t reserve = samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_ + 1)) + n_;
-  const std::size_t spend = left() > reserve ? static_cast<std::size_t>(o_.refine_share * static_cast<double>(left() - reserve)) : 0;
+  const std::size_t reserve = samples_for_statement(options_.target_purity, required_probability(options_.confidence, certified_tested_ + 1)) + batch_;
+  const std::size_t spend = left() > reserve ? static_cast<std::size_t>(options_.refine_share * static_cast<double>(left() - reserve)) : 0;
   held_back_ = std::min(reserve, left());
   double trust = 0.25;
   for (std::size_t round = 0; round < 50 && used() - e0 < spend && trust >= 1.0 / 64.0; ++round) {
-    auto candidate = rebalance_box(box_, space_, critical_, settings_, trust);
+    auto candidate = rebalance_box(box_, space_, critical_, trim_settings_, trust);
     if (!candidate) break;
-    if (!precheck(*candidate) || !(weighted_log_size(*candidate, settings_) > weighted_log_size(box_, settings_))) {
+    if (!precheck(*candidate) || !(weighted_log_size(*candidate, trim_settings_) > weighted_log_size(box_, trim_settings_))) {
       trust *= 0.5;
       continue;
     }
     const Box saved = box_;
-    const WorstCaseResult saved_worst = r_.worst_case;
-    const std::string saved_message = r_.message;
+    const WorstCaseResult saved_worst = result_.worst_case;
+    const std::string saved_message = result_.message;
     box_ = *candidate;
     // Violations the model did not know are trimmed away (and join the
     // model); the certified result is kept only when it is larger.
     const bool ok = certify(BoxPhase::refine);
-    if (ok && weighted_log_size(box_, settings_) > weighted_log_size(saved, settings_) + 1e-9) {
-      pool_.clear();  // a new box: the pool no longer applies
+    if (ok && weighted_log_size(box_, trim_settings_) > weighted_log_size(saved, trim_settings_) + 1e-9) {
+      purity_pool_.clear();  // a new box: the pool no longer applies
       trust = std::min(2.0 * trust, 0.45);
     } else {
       box_ = saved;
-      r_.worst_case = saved_worst;
-      r_.message = saved_message;
+      result_.worst_case = saved_worst;
+      result_.message = saved_message;
       trust *= 0.5;
       if (!ok && left() == 0) break;
     }
   }
   held_back_ = 0;
-  r_.phases.refine.seconds = refine_s0 + seconds_since(t);
+  result_.phases.refine.seconds = refine_s0 + seconds_since(t);
 }
 
-void Run::pool_statement() { r_.purity = pool_purity(o_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_); }
+void Run::pool_statement() { result_.purity = pool_purity(options_.mode == BoxMode::certified ? certified_tested_ : boxes_tested_); }
 
 bool Run::fresh_statement() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
   ++certified_tested_;  // a new box
   const std::size_t n = std::min(
-      std::max(samples_for_statement(o_.target_purity, required_probability(o_.confidence, certified_tested_)), n_), left());
+      std::max(samples_for_statement(options_.target_purity, required_probability(options_.confidence, certified_tested_)), batch_), left());
   if (n > 0) {
-    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(o_.seed, kStatementStream + r_.phases.statement.iterations));
-    pool_.clear();
-    for (std::size_t i = evaluate_into(p_, ev_, x, archive_); i < archive_.size(); ++i) pool_.push_back(i);
+    const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(options_.seed, kStatementStream + result_.phases.statement.iterations));
+    purity_pool_.clear();
+    for (std::size_t i = evaluate_into(problem_, evaluator_, x, archive_); i < archive_.size(); ++i) purity_pool_.push_back(i);
   }
-  ++r_.phases.statement.iterations;
-  r_.phases.statement.evaluations += used() - e0;
-  r_.phases.statement.seconds += seconds_since(t);
+  ++result_.phases.statement.iterations;
+  result_.phases.statement.evaluations += used() - e0;
+  result_.phases.statement.seconds += seconds_since(t);
   pool_statement();
-  return r_.purity.good == r_.purity.samples;
+  return result_.purity.good == result_.purity.samples;
 }
 
 BoxResult Run::run(const std::optional<Box>& start_box) {
   if (start(start_box)) {
     explore();
     consolidate();
-    if (o_.mode == BoxMode::probabilistic) {
+    if (options_.mode == BoxMode::probabilistic) {
       pool_statement();
-      r_.worst_case = worst_known_design(archive_, pool_);
-      r_.converged = r_.purity.holds();
-      if (!r_.converged) r_.message = "the evaluation budget was spent before the purity statement held";
+      result_.worst_case = worst_known_design(archive_, purity_pool_);
+      result_.converged = result_.purity.holds();
+      if (!result_.converged) result_.message = "the evaluation budget was spent before the purity statement held";
     } else {
       // Certify; then the statement from fresh samples. A bad design among
       // them means the search missed a violation: certify again (the search
       // starts from the known designs, so it finds that one).
       for (int attempt = 0; attempt < 50; ++attempt) {
-        r_.certified = certify(BoxPhase::certify);
-        if (!r_.certified) break;
-        if (o_.refine && attempt == 0) refine();
+        result_.certified = certify(BoxPhase::certify);
+        if (!result_.certified) break;
+        if (options_.refine && attempt == 0) refine();
         // The statement rests on a fresh sample drawn after certification,
         // never on the consolidation samples (they were tested in their own
         // sequence, and the search started from them).
         if (fresh_statement()) break;
-        r_.certified = false;
+        result_.certified = false;
         if (left() == 0) {
-          r_.message = "the evaluation budget was spent: the fresh purity sample holds bad designs the search had missed";
+          result_.message = "the evaluation budget was spent: the fresh purity sample holds bad designs the search had missed";
           break;
         }
       }
-      if (r_.certified) {
-        r_.worst_case.searched = true;
-        r_.converged = r_.purity.holds();
-        if (!r_.converged)
-          r_.message = fmt::format("the box is certified, but its fresh sample of {} designs does not meet the purity statement",
-                                   r_.purity.samples);
+      if (result_.certified) {
+        result_.worst_case.searched = true;
+        result_.converged = result_.purity.holds();
+        if (!result_.converged)
+          result_.message = fmt::format("the box is certified, but its fresh sample of {} designs does not meet the purity statement",
+                                   result_.purity.samples);
       } else {
         pool_statement();
       }
@@ -566,16 +571,16 @@ BoxResult Run::run(const std::optional<Box>& start_box) {
 }
 
 BoxResult Run::finish() {
-  r_.problem = p_.name;
-  for (const auto& q : p_.requirements) r_.requirement_ids.push_back(q.id);
-  r_.box = box_.dims() ? box_ : space_;
-  r_.design_space = p_.design_space();
-  r_.volume_fraction = volume_fraction(r_.box);
-  r_.evaluations = used();
-  r_.budget = budget_;
-  r_.samples_per_iteration = n_;
-  r_.seconds = seconds_since(t0_);
-  return std::move(r_);
+  result_.problem = problem_.name;
+  for (const auto& q : problem_.requirements) result_.requirement_ids.push_back(q.id);
+  result_.box = box_.dims() ? box_ : space_;
+  result_.design_space = problem_.design_space();
+  result_.volume_fraction = volume_fraction(result_.box);
+  result_.evaluations = used();
+  result_.budget = budget_;
+  result_.samples_per_iteration = batch_;
+  result_.seconds = seconds_since(started_);
+  return std::move(result_);
 }
 
 }  // namespace
