@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -14,8 +15,6 @@
 #include "solspace/box/retained.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"
-#include "solspace/core/files.hpp"
-#include "solspace/core/json.hpp"
 
 namespace solspace::cli {
 namespace {
@@ -96,13 +95,11 @@ int run_box(const BoxCliOptions& o) {
   const BoxResult r = BoxOptimizer(p, ev, bo).run(start_box);
   if (!o.quiet && tty && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(1)) fmt::print(stderr, "\n");
 
-  std::optional<RetainedSpace> retained;
-  if (o.space_samples > 0 && r.start.found)
-    retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), o.space_samples, derive_seed(bo.seed, 77));
-
-  const std::string table = o.table.empty() ? default_table_path(o.output) : o.table;
-  write_json_file(o.output, box_json(p, r, bo, retained ? &*retained : nullptr));
-  write_file_atomically(table, component_requirements_csv(p, r.box));
+  BoxOutputs out;
+  out.box_file = o.output;
+  out.requirements_file = o.table.empty() ? default_table_path(o.output) : o.table;
+  out.space_samples = o.space_samples;
+  const std::optional<RetainedSpace> retained = write_box_outputs(p, ev, r, bo, out).retained;
 
   fmt::print("{}\n", r.FullReport());
   fmt::print("Component requirements:\n{}\n", requirements_text(p, r.box));
@@ -118,7 +115,7 @@ int run_box(const BoxCliOptions& o) {
     fmt::print("WARNING: the box is NOT certified: {}\n", r.message);
   else if (!r.converged)
     fmt::print("WARNING: {}\n", r.message);
-  fmt::print("wrote {} and {}\n", o.output, table);
+  fmt::print("wrote {} and {}\n", out.box_file, out.requirements_file);
   return 0;
 }
 

@@ -3,10 +3,15 @@
 #include <cmath>
 
 #include "solspace/core/csv.hpp"
+#include "solspace/core/files.hpp"
 #include "solspace/core/json.hpp"
 
 namespace solspace {
 namespace {
+
+// The seed stream of the retained space's design-space sample, apart from
+// the optimiser's own (box/optimizer.cpp).
+constexpr std::uint64_t kRetainedSpaceStream = 77;
 
 using json = nlohmann::ordered_json;
 
@@ -102,6 +107,19 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
   opt["weights"] = o.weights;
   j["options"] = opt;
   return j;
+}
+
+WrittenBox write_box_outputs(const Problem& p, Evaluator& evaluator, const BoxResult& r, const BoxOptions& o,
+                             const BoxOutputs& out) {
+  WrittenBox written;
+  if (out.space_samples > 0 && r.start.found)
+    written.retained = estimate_retained_space(p, evaluator, r.box, r.purity.good_fraction(), out.space_samples,
+                                               derive_seed(o.seed, kRetainedSpaceStream));
+  written.box = box_json(p, r, o, written.retained ? &*written.retained : nullptr);
+  written.box.update(out.extra);
+  write_json_file(out.box_file, written.box);
+  write_file_atomically(out.requirements_file, component_requirements_csv(p, r.box));
+  return written;
 }
 
 json verification_json(const Problem& p, const Verification& v) {

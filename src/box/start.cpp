@@ -11,6 +11,10 @@
 namespace solspace {
 namespace {
 
+// The space-filling sample's seed stream of its first round; each doubling
+// takes the next.
+constexpr std::uint64_t kSampleStream = 1;
+
 Matrix one_row(const std::vector<double>& x) {
   Matrix m(1, static_cast<Eigen::Index>(x.size()));
   std::copy(x.begin(), x.end(), m.data());
@@ -61,7 +65,7 @@ StartResult find_start_design(const Problem& problem, Evaluator& evaluator, cons
   const std::size_t first = archive.size();
   std::size_t n = 0, best = ref_index;
   for (std::size_t round = 0, batch = n0; batch > 0; ++round) {
-    const std::size_t from = evaluate_into(problem, evaluator, sample_box(SamplingMethod::sobol, space, batch, derive_seed(options.seed, 1 + round)), archive);
+    const std::size_t from = evaluate_into(problem, evaluator, sample_box(SamplingMethod::sobol, space, batch, derive_seed(options.seed, kSampleStream + round)), archive);
     used += batch;
     n += batch;
     for (std::size_t i = from; i < archive.size(); ++i)

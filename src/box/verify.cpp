@@ -9,6 +9,14 @@
 #include "solspace/core/error.hpp"
 
 namespace solspace {
+namespace {
+
+// Seed streams, so that every random step draws from its own sequence.
+constexpr std::uint64_t kSampleStream = 1;
+constexpr std::uint64_t kSearchStream = 2;
+constexpr std::uint64_t kRetainedSpaceStream = 3;
+
+}  // namespace
 
 std::optional<OptionError> VerifyOptions::Validate() const {
   if (samples < 1) return OptionError{"samples", "must be at least 1"};
@@ -40,7 +48,7 @@ Verification verify_box(const Problem& problem, Evaluator& evaluator, const Box&
   Verification v;
   v.box = box;
   DesignArchive archive(problem.dims(), problem.requirements.size());
-  evaluate_into(problem, evaluator, sample_box(o.method, box, o.samples, derive_seed(o.seed, 1)), archive);
+  evaluate_into(problem, evaluator, sample_box(o.method, box, o.samples, derive_seed(o.seed, kSampleStream)), archive);
   v.samples = archive.size();
   std::vector<RequirementFailures> per(problem.requirements.size());
   for (std::size_t k = 0; k < per.size(); ++k) per[k].requirement = k;
@@ -76,14 +84,14 @@ Verification verify_box(const Problem& problem, Evaluator& evaluator, const Box&
 
   if (o.worst_case_search) {
     WorstCaseOptions w = o.worst_case;
-    w.seed = derive_seed(o.seed, 2);
+    w.seed = derive_seed(o.seed, kSearchStream);
     v.worst_case = find_worst_case(problem, evaluator, box, w, &archive, nullptr);
   } else {
     v.worst_case = worst_known_design(archive, archive.inside(box));
   }
   v.violates = v.bad > 0 || v.failed > 0 || v.worst_case.violates;
   if (o.space_samples > 0)
-    v.retained = estimate_retained_space(problem, evaluator, box, v.good_fraction(), o.space_samples, derive_seed(o.seed, 3));
+    v.retained = estimate_retained_space(problem, evaluator, box, v.good_fraction(), o.space_samples, derive_seed(o.seed, kRetainedSpaceStream));
   v.evaluations = evaluator.evaluations() - e0;
   v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return v;

@@ -16,17 +16,20 @@
 #include "solspace/box/optimizer.hpp"
 #include "solspace/box/options_file.hpp"
 #include "solspace/box/outputs.hpp"
-#include "solspace/box/retained.hpp"
 #include "solspace/box/verify.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"
-#include "solspace/core/files.hpp"
+#include "solspace/core/json.hpp"
 #include "solspace/sampling/sampling.hpp"
 #include "solspace/surrogate/surrogate_model.hpp"
 #include "step.hpp"
 
 namespace solspace::workflow {
 namespace {
+
+// The seed stream of the box a verify step checks, and of the first box of a
+// verify-boxes step; each further box takes the next stream.
+constexpr std::uint64_t kFirstVerifyStream = 1;
 
 // The step's own keys beside the box options (box/options_file.hpp).
 std::vector<std::string> box_step_keys() {
@@ -155,14 +158,12 @@ StepResult run_box(StepContext& ctx) {
   if (!r.start.found)  // no box to write: later steps would build on a zero-width box at a bad design
     throw RuntimeError(fmt::format("no solution box: {} ({})", r.message, r.start.detail));
 
-  std::optional<RetainedSpace> retained;
-  const auto space = ctx.settings.count("space_samples", kDefaultSpaceSamples, 0, kMaxDesignCount);
-  if (space > 0 && r.start.found)
-    retained = estimate_retained_space(p, ev, r.box, r.purity.good_fraction(), space, derive_seed(ctx.seed, 77));
-  Json box = box_json(p, r, bo, retained ? &*retained : nullptr);
-  box["computed_on"] = on;
-  write_json_file(ctx.path("box.json"), box);
-  write_file_atomically(ctx.path("requirements.csv"), component_requirements_csv(p, r.box));
+  BoxOutputs out;
+  out.box_file = ctx.path("box.json");
+  out.requirements_file = ctx.path("requirements.csv");
+  out.space_samples = ctx.settings.count("space_samples", out.space_samples, 0, kMaxDesignCount);
+  out.extra["computed_on"] = on;
+  const Json box = write_box_outputs(p, ev, r, bo, out).box;
 
   StepResult result;
   result.files = {"box.json", "requirements.csv"};
@@ -205,7 +206,7 @@ Json verification_brief(const Json& v) {
 
 StepResult run_verify(StepContext& ctx) {
   const VerifyOptions o = read_verify_options(ctx.settings);
-  const Json v = verify_one(ctx, ctx.settings.string_or("box", "computed"), o, 1);
+  const Json v = verify_one(ctx, ctx.settings.string_or("box", "computed"), o, kFirstVerifyStream);
   write_json_file(ctx.path("verify.json"), v);
   StepResult result;
   result.files = {"verify.json"};
@@ -224,7 +225,7 @@ StepResult run_verify_boxes(StepContext& ctx) {
   const VerifyOptions o = read_verify_options(ctx.settings);
   Json list = Json::array();
   Json brief = Json::array();
-  std::uint64_t stream = 1;
+  std::uint64_t stream = kFirstVerifyStream;
   for (const auto& name : boxes_to_verify(ctx.settings, ctx.problem)) {
     list.push_back(verify_one(ctx, name, o, stream++));
     brief.push_back(verification_brief(list.back()));

@@ -1,8 +1,10 @@
 #pragma once
 // What a box run hands on: the box file (JSON, read back by
 // core/box_file.hpp's read_box_file()), and the table of component
-// requirements in the manner of the paper's Table 6 (text rows and CSV).
+// requirements in the manner of the paper's Table 6 (text rows and CSV);
+// the verification file of `solspace verify --json` and the verify steps.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,26 @@ namespace solspace {
 // options, and retained_solution_space when given.
 nlohmann::ordered_json box_json(const Problem& problem, const BoxResult& result, const BoxOptions& options,
                                 const RetainedSpace* retained = nullptr);
+
+// Where a computed box goes (`solspace box`, the box step).
+struct BoxOutputs {
+  std::string box_file;           // box_json()
+  std::string requirements_file;  // component_requirements_csv()
+  // Design-space samples for the retained solution space; 0: not estimated.
+  std::size_t space_samples = kDefaultSpaceSamples;
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();  // fields appended to the box file
+};
+
+struct WrittenBox {
+  nlohmann::ordered_json box;  // the box file as written
+  std::optional<RetainedSpace> retained;
+};
+
+// Estimates the retained solution space (more evaluations on `evaluator`,
+// from the options' seed; not when the run found no start), then writes the
+// box file and the component-requirements CSV, each atomically.
+WrittenBox write_box_outputs(const Problem& problem, Evaluator& evaluator, const BoxResult& result, const BoxOptions& options,
+                             const BoxOutputs& outputs);
 
 // `solspace verify --json`: samples, good, bad, failed, good_fraction,
 // lower_bound, confidence, target, probability, failures [{requirement,
