@@ -1,8 +1,10 @@
 #pragma once
 // What a box run hands on: the box file (JSON, read back by
 // core/box_file.hpp's read_box_file()), and the table of component
-// requirements in the manner of the paper's Table 6 (text rows and CSV).
+// requirements in the manner of the paper's Table 6 (text rows and CSV);
+// the verification file of `solspace verify --json` and the verify steps.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,26 @@ namespace solspace {
 nlohmann::ordered_json box_json(const Problem& problem, const BoxResult& result, const BoxOptions& options,
                                 const RetainedSpace* retained = nullptr);
 
+// Where a computed box goes (`solspace box`, the box step).
+struct BoxOutputs {
+  std::string box_file;           // box_json()
+  std::string requirements_file;  // component_requirements_csv()
+  // Design-space samples for the retained solution space; 0: not estimated.
+  std::size_t space_samples = kDefaultSpaceSamples;
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();  // fields appended to the box file
+};
+
+struct WrittenBox {
+  nlohmann::ordered_json box;  // the box file as written
+  std::optional<RetainedSpace> retained;
+};
+
+// Estimates the retained solution space (more evaluations on `evaluator`,
+// from the options' seed; not when the run found no start), then writes the
+// box file and the component-requirements CSV, each atomically.
+WrittenBox write_box_outputs(const Problem& problem, Evaluator& evaluator, const BoxResult& result, const BoxOptions& options,
+                             const BoxOutputs& outputs);
+
 // `solspace verify --json`: samples, good, bad, failed, good_fraction,
 // lower_bound, confidence, target, probability, failures [{requirement,
 // count, region {var: {lower, upper}}, worst_margin, worst_design}],
@@ -37,8 +59,10 @@ nlohmann::ordered_json worst_case_json(const Problem& problem, const WorstCaseRe
 nlohmann::ordered_json retained_json(const RetainedSpace& retained);
 nlohmann::ordered_json purity_json(const PurityStatement& purity);
 
-// One row of the component-requirements table.
-struct ComponentRequirement {
+// One row of the component-requirements table: a system variable's range in
+// the box, as the component team that designs it gets it (a cascade turns it
+// into a requirement on a component's QoI, component::CascadedRequirement).
+struct ComponentRequirementRow {
   std::size_t number = 0;  // 1-based, in variable order
   std::string variable;
   std::string description;
@@ -48,7 +72,7 @@ struct ComponentRequirement {
   double width_percent = 0.0;  // width as a percentage of the design-space range (100 for a fixed range of width 0)
 };
 
-std::vector<ComponentRequirement> component_requirements(const Problem& problem, const Box& box);
+std::vector<ComponentRequirementRow> component_requirements(const Problem& problem, const Box& box);
 // Columns: number, variable, description, unit, lower, upper, width_percent.
 std::string component_requirements_csv(const Problem& problem, const Box& box);
 

@@ -1,12 +1,17 @@
-#include "solspace/box/report.hpp"
+#include "solspace/box/outputs.hpp"
 
 #include <cmath>
 
 #include "solspace/core/csv.hpp"
+#include "solspace/core/files.hpp"
 #include "solspace/core/json.hpp"
 
 namespace solspace {
 namespace {
+
+// The seed stream of the retained space's design-space sample, apart from
+// the optimiser's own (box/optimizer.cpp).
+constexpr std::uint64_t kRetainedSpaceStream = 77;
 
 using json = nlohmann::ordered_json;
 
@@ -90,8 +95,8 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
                                 {"evaluations", h.evaluations}});
   if (retained) j["retained_solution_space"] = retained_json(*retained);
   json opt;
-  opt["samples_per_iteration"] = r.summary.samples_per_iteration;
-  opt["budget"] = r.summary.budget;
+  opt["samples_per_iteration"] = r.samples_per_iteration;
+  opt["budget"] = r.budget;
   opt["target_purity"] = o.target_purity;
   opt["confidence"] = o.confidence;
   opt["growth_rate"] = json{{"initial", o.initial_growth_rate}, {"min", o.min_growth_rate}, {"max", o.max_growth_rate}};
@@ -102,6 +107,19 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
   opt["weights"] = o.weights;
   j["options"] = opt;
   return j;
+}
+
+WrittenBox write_box_outputs(const Problem& p, Evaluator& evaluator, const BoxResult& r, const BoxOptions& o,
+                             const BoxOutputs& out) {
+  WrittenBox written;
+  if (out.space_samples > 0 && r.start.found)
+    written.retained = estimate_retained_space(p, evaluator, r.box, r.purity.good_fraction(), out.space_samples,
+                                               derive_seed(o.seed, kRetainedSpaceStream));
+  written.box = box_json(p, r, o, written.retained ? &*written.retained : nullptr);
+  written.box.update(out.extra);
+  write_json_file(out.box_file, written.box);
+  write_file_atomically(out.requirements_file, component_requirements_csv(p, r.box));
+  return written;
 }
 
 json verification_json(const Problem& p, const Verification& v) {
@@ -138,8 +156,8 @@ json verification_json(const Problem& p, const Verification& v) {
   return j;
 }
 
-std::vector<ComponentRequirement> component_requirements(const Problem& p, const Box& box) {
-  std::vector<ComponentRequirement> rows;
+std::vector<ComponentRequirementRow> component_requirements(const Problem& p, const Box& box) {
+  std::vector<ComponentRequirementRow> rows;
   for (std::size_t i = 0; i < p.variables.size(); ++i) {
     const auto& v = p.variables[i];
     const double range = v.upper - v.lower;
