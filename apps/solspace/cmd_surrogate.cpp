@@ -106,23 +106,6 @@ SurrogateOptions surrogate_options(const TrainOptions& o) {
   return s;
 }
 
-// Out-of-fold predictions for the parity plot (predicted against true).
-std::string cv_csv(const TrainingData& data, const CrossValidationReport& cv) {
-  std::vector<std::string> header{"line", "fold"};
-  for (const auto& q : data.output_names) {
-    header.push_back(q);
-    header.push_back(q + "_predicted");
-  }
-  CsvWriter w(header);
-  for (std::size_t i = 0; i < data.rows(); ++i) {
-    w.field(static_cast<long long>(data.lines[i])).field(static_cast<long long>(cv.fold[i]));
-    for (std::size_t j = 0; j < data.output_names.size(); ++j)
-      w.field(data.outputs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)))
-          .field(cv.predicted(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
-    w.end_row();
-  }
-  return w.str();
-}
 
 int run_train(const TrainOptions& o) {
   if (o.output.empty()) throw InputError("-o: the model file to write is required");
@@ -165,7 +148,7 @@ int run_train(const TrainOptions& o) {
   fmt::print("\nfinal model on all {} rows trained in {:.3g} s -> {}\n", data.rows(), s.provenance().training_seconds, o.output);
   if (cv) {
     const std::string parity = o.cv_csv.empty() ? std::filesystem::path(o.output).replace_extension(".cv.csv").string() : o.cv_csv;
-    write_file_atomically(parity, cv_csv(data, *cv));
+    write_file_atomically(parity, cross_validation_csv(data, *cv));
     fmt::print("out-of-fold predictions (for a parity plot) -> {}\n", parity);
   }
   return 0;

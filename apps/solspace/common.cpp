@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include "solspace/core/csv.hpp"
 #include "solspace/core/error.hpp"
+#include "solspace/core/parallel.hpp"
 
 namespace solspace::cli {
 
@@ -72,7 +72,7 @@ CLI::Option* add_count_option(CLI::App& sub, const std::string& name, int& targe
 }
 
 CLI::Option* add_threads_option(CLI::App& sub, unsigned& target) {
-  const long long limit = 4LL * std::max(1U, std::thread::hardware_concurrency());
+  const long long limit = 4LL * hardware_threads();
   return add_integer_option(sub, "--threads", target,
                      fmt::format("worker threads: 0 for all hardware threads (default), at most {}", limit), 0, limit);
 }

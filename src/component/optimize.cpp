@@ -11,29 +11,28 @@
 
 #include "solspace/core/classification.hpp"
 #include "solspace/core/csv.hpp"
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/error.hpp"
 
 namespace solspace::component {
 namespace {
 
-struct Named {
-  Algorithm a;
+struct AlgorithmEntry {
+  Algorithm value;
   std::string_view name;
   nlopt::algorithm nl;
   bool constraints;
 };
-constexpr Named kAlgorithms[] = {
+constexpr AlgorithmEntry kAlgorithms[] = {
     {Algorithm::cobyla, "cobyla", nlopt::LN_COBYLA, true},
     {Algorithm::slsqp, "slsqp", nlopt::LD_SLSQP, true},
     {Algorithm::bobyqa, "bobyqa", nlopt::LN_BOBYQA, false},
     {Algorithm::neldermead, "neldermead", nlopt::LN_NELDERMEAD, false},
     {Algorithm::sbplx, "sbplx", nlopt::LN_SBPLX, false},
 };
-const Named& info(Algorithm a) {
-  for (const auto& n : kAlgorithms)
-    if (n.a == a) return n;
-  return kAlgorithms[0];
-}
+const AlgorithmEntry& info(Algorithm a) { return entry_of(kAlgorithms, a); }
+constexpr EnumName<Objective> kObjectives[] = {
+    {Objective::centre, "centre"}, {Objective::margin, "margin"}, {Objective::centre, "center"}};
 
 constexpr double kFailedObjective = 1e6;
 constexpr double kPenalty = 100.0;
@@ -165,23 +164,11 @@ std::string result_name(nlopt::result r) {
 
 }  // namespace
 
-std::string_view to_string(Objective o) { return o == Objective::centre ? "centre" : "margin"; }
-std::optional<Objective> objective_from_string(std::string_view s) {
-  if (s == "centre" || s == "center") return Objective::centre;
-  if (s == "margin") return Objective::margin;
-  return std::nullopt;
-}
-std::string_view to_string(Algorithm a) { return info(a).name; }
-std::optional<Algorithm> algorithm_from_string(std::string_view s) {
-  for (const auto& n : kAlgorithms)
-    if (n.name == s) return n.a;
-  return std::nullopt;
-}
-std::vector<std::string> algorithm_names() {
-  std::vector<std::string> v;
-  for (const auto& n : kAlgorithms) v.emplace_back(n.name);
-  return v;
-}
+std::string_view to_string(Objective o) { return name_of(kObjectives, o); }
+std::optional<Objective> objective_from_string(std::string_view s) { return value_of(kObjectives, s); }
+std::string_view to_string(Algorithm a) { return name_of(kAlgorithms, a); }
+std::optional<Algorithm> algorithm_from_string(std::string_view s) { return value_of(kAlgorithms, s); }
+std::vector<std::string> algorithm_names() { return enum_names(kAlgorithms); }
 
 bool OptimizeOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* m) {
@@ -226,7 +213,7 @@ OptimizeResult optimize_design(const Problem& p, Evaluator& ev, const OptimizeOp
   for (std::size_t i = 0; i < d; ++i) u[i] = std::clamp((start[i] - space.lower(i)) / space.width(i), 0.0, 1.0);
 
   Evaluation eval(p, ev, o);
-  const Named& alg = info(o.algorithm);
+  const AlgorithmEntry& alg = info(o.algorithm);
   nlopt::opt opt(alg.nl, static_cast<unsigned>(d));
   opt.set_lower_bounds(std::vector<double>(d, 0.0));
   opt.set_upper_bounds(std::vector<double>(d, 1.0));

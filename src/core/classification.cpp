@@ -6,16 +6,16 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
+
 namespace solspace {
 
-std::string_view to_string(DesignClass c) {
-  switch (c) {
-    case DesignClass::good: return "good";
-    case DesignClass::bad: return "bad";
-    case DesignClass::failed: return "failed";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<DesignClass> kClasses[] = {
+    {DesignClass::good, "good"}, {DesignClass::bad, "bad"}, {DesignClass::failed, "failed"}};
+}  // namespace
+
+std::string_view to_string(DesignClass c) { return name_of(kClasses, c); }
 
 std::size_t ClassifiedBatch::count(DesignClass c) const {
   return static_cast<std::size_t>(std::count(classes.begin(), classes.end(), c));

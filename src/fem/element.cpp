@@ -1,4 +1,4 @@
-#include "solspace/fem/element.hpp"
+#include "element.hpp"
 
 #include <array>
 #include <cmath>

@@ -8,12 +8,18 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
-#include "solspace/fem/element.hpp"
+#include "element.hpp"
+#include "solspace/core/enum_names.hpp"
 #include "solspace/fem/error.hpp"
 
 namespace solspace::fem {
 
-std::string to_string(ElementType type) { return type == ElementType::tet4 ? "tet4" : "tet10"; }
+namespace {
+constexpr EnumName<ElementType> kElementTypes[] = {{ElementType::tet4, "tet4"}, {ElementType::tet10, "tet10"}};
+}  // namespace
+
+std::string to_string(ElementType type) { return std::string(name_of(kElementTypes, type)); }
+std::optional<ElementType> element_type_from_string(std::string_view name) { return value_of(kElementTypes, name); }
 int nodes_per_element(ElementType type) { return type == ElementType::tet4 ? 4 : 10; }
 
 std::size_t Mesh::element_count() const {

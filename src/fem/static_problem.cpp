@@ -10,15 +10,18 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
-#include "solspace/fem/element.hpp"
+#include "element.hpp"
+#include "solspace/core/enum_names.hpp"
 #include "solspace/fem/error.hpp"
 
 namespace solspace::fem {
 
-std::string to_string(RigidDof dof) {
-  static const char* names[] = {"ux", "uy", "uz", "rx", "ry", "rz"};
-  return names[static_cast<int>(dof)];
-}
+namespace {
+constexpr EnumName<RigidDof> kRigidDofs[] = {{RigidDof::ux, "ux"}, {RigidDof::uy, "uy"}, {RigidDof::uz, "uz"},
+                                             {RigidDof::rx, "rx"}, {RigidDof::ry, "ry"}, {RigidDof::rz, "rz"}};
+}  // namespace
+
+std::string to_string(RigidDof dof) { return std::string(name_of(kRigidDofs, dof)); }
 
 bool SolverOptions::IsValid(std::string* why) const {
   if (!(min_pivot_ratio > 0.0 && min_pivot_ratio < 1.0)) {
@@ -32,7 +35,7 @@ bool SolverOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::string SolveSummary::Brief() const {
+std::string SolveSummary::BriefReport() const {
   return fmt::format("{} unknowns, {} nonzeros, pivot ratio {:.2e}, residual {:.1e}, assembly {:.3f} s, factorisation {:.3f} s",
                      unknowns, matrix_nonzeros, pivot_ratio, relative_residual, assembly_seconds,
                      factorization_seconds);

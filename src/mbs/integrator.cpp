@@ -8,6 +8,8 @@
 #include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
+
 namespace solspace::mbs {
 
 namespace odeint = boost::numeric::odeint;
@@ -30,16 +32,15 @@ bool IntegratorOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::string to_string(IntegrationStatus status) {
-  switch (status) {
-    case IntegrationStatus::ok: return "ok";
-    case IntegrationStatus::stopped: return "stopped";
-    case IntegrationStatus::step_limit: return "step limit";
-    case IntegrationStatus::step_size_underflow: return "step size underflow";
-    case IntegrationStatus::non_finite: return "non-finite state";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<IntegrationStatus> kStatuses[] = {{IntegrationStatus::ok, "ok"},
+                                                     {IntegrationStatus::stopped, "stopped"},
+                                                     {IntegrationStatus::step_limit, "step limit"},
+                                                     {IntegrationStatus::step_size_underflow, "step size underflow"},
+                                                     {IntegrationStatus::non_finite, "non-finite state"}};
+}  // namespace
+
+std::string to_string(IntegrationStatus status) { return std::string(name_of(kStatuses, status)); }
 
 namespace {
 using StateVector = std::vector<double>;

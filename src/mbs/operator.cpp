@@ -5,16 +5,17 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
+
 namespace solspace::mbs {
 
-std::string to_string(AnchorMotion m) {
-  switch (m) {
-    case AnchorMotion::hold: return "hold";
-    case AnchorMotion::follow: return "follow";
-    case AnchorMotion::path: return "path";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<AnchorMotion> kAnchorMotions[] = {
+    {AnchorMotion::hold, "hold"}, {AnchorMotion::follow, "follow"}, {AnchorMotion::path, "path"}};
+}  // namespace
+
+std::string to_string(AnchorMotion m) { return std::string(name_of(kAnchorMotions, m)); }
+std::optional<AnchorMotion> anchor_motion_from_string(std::string_view name) { return value_of(kAnchorMotions, name); }
 
 Operator::Operator(std::string name, int body, Vec2 point, OperatorProperties properties)
     : ForceElement(std::move(name)), body_(body), point_(std::move(point)), p_(std::move(properties)) {

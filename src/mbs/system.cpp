@@ -6,19 +6,17 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
+
 namespace solspace::mbs {
 
-std::string to_string(JointType type) {
-  switch (type) {
-    case JointType::free: return "free";
-    case JointType::translational: return "translational";
-    case JointType::revolute: return "revolute";
-    case JointType::prismatic: return "prismatic";
-    case JointType::prescribed: return "prescribed";
-    case JointType::weld: return "weld";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<JointType> kJointTypes[] = {
+    {JointType::free, "free"},           {JointType::translational, "translational"}, {JointType::revolute, "revolute"},
+    {JointType::prismatic, "prismatic"}, {JointType::prescribed, "prescribed"},       {JointType::weld, "weld"}};
+}  // namespace
+
+std::string to_string(JointType type) { return std::string(name_of(kJointTypes, type)); }
 
 int coordinate_count(JointType type) {
   switch (type) {

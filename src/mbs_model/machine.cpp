@@ -5,22 +5,46 @@
 #include <fmt/format.h>
 
 #include "reader.hpp"
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/toml_reader.hpp"
 
 namespace solspace::mbs_model {
 
-std::string to_string(JointKind k) {
-  switch (k) {
-    case JointKind::free: return "free";
-    case JointKind::translational: return "translational";
-    case JointKind::revolute: return "revolute";
-    case JointKind::prismatic: return "prismatic";
-    case JointKind::fixed: return "fixed";
-    case JointKind::slider_crank: return "slider_crank";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<JointKind> kJointKinds[] = {
+    {JointKind::free, "free"},           {JointKind::translational, "translational"}, {JointKind::revolute, "revolute"},
+    {JointKind::prismatic, "prismatic"}, {JointKind::fixed, "fixed"},                 {JointKind::slider_crank, "slider_crank"}};
+constexpr EnumName<ForceKind> kForceKinds[] = {{ForceKind::spring_damper, "spring_damper"},
+                                               {ForceKind::bushing, "bushing"},
+                                               {ForceKind::impact, "impact"},
+                                               {ForceKind::point_force, "point_force"},
+                                               {ForceKind::operator_hand, "operator"}};
+constexpr EnumName<CaseKind> kCaseKinds[] = {
+    {CaseKind::static_equilibrium, "static"}, {CaseKind::periodic, "periodic"}, {CaseKind::transient, "transient"}};
+constexpr EnumName<Quantity> kQuantities[] = {
+    {Quantity::a_hv, "a_hv"},
+    {Quantity::a_hw, "a_hw"},
+    {Quantity::a_rms, "a_rms"},
+    {Quantity::a_peak, "a_peak"},
+    {Quantity::position_max, "position_max"},
+    {Quantity::position_min, "position_min"},
+    {Quantity::mean_velocity, "mean_velocity"},
+    {Quantity::peak_force, "peak_force"},
+    {Quantity::settle_periods, "settle_periods"},
+    {Quantity::displacement, "displacement"},
+    {Quantity::rotation, "rotation"}};
+}  // namespace
+
+std::string to_string(JointKind k) { return std::string(name_of(kJointKinds, k)); }
+std::optional<JointKind> joint_kind_from_string(std::string_view name) { return value_of(kJointKinds, name); }
+std::string to_string(ForceKind k) { return std::string(name_of(kForceKinds, k)); }
+std::optional<ForceKind> force_kind_from_string(std::string_view name) { return value_of(kForceKinds, name); }
+std::string to_string(CaseKind k) { return std::string(name_of(kCaseKinds, k)); }
+std::optional<CaseKind> case_kind_from_string(std::string_view name) { return value_of(kCaseKinds, name); }
+std::string to_string(Quantity q) { return std::string(name_of(kQuantities, q)); }
+std::optional<Quantity> quantity_from_string(std::string_view name) { return value_of(kQuantities, name); }
+std::vector<std::string> quantity_names() { return enum_names(kQuantities); }
 
 std::vector<std::string> coordinate_names(JointKind k) {
   switch (k) {
@@ -36,66 +60,25 @@ std::vector<std::string> coordinate_names(JointKind k) {
 
 int coordinate_count(JointKind k) { return static_cast<int>(coordinate_names(k).size()); }
 
-std::string to_string(ForceKind k) {
-  switch (k) {
-    case ForceKind::spring_damper: return "spring_damper";
-    case ForceKind::bushing: return "bushing";
-    case ForceKind::impact: return "impact";
-    case ForceKind::point_force: return "point_force";
-    case ForceKind::operator_hand: return "operator";
-  }
-  return "?";
-}
-
-std::string to_string(CaseKind k) {
-  switch (k) {
-    case CaseKind::static_equilibrium: return "static";
-    case CaseKind::periodic: return "periodic";
-    case CaseKind::transient: return "transient";
-  }
-  return "?";
-}
-
-std::string to_string(Quantity q) {
-  switch (q) {
-    case Quantity::a_hv: return "a_hv";
-    case Quantity::a_hw: return "a_hw";
-    case Quantity::a_rms: return "a_rms";
-    case Quantity::a_peak: return "a_peak";
-    case Quantity::position_max: return "position_max";
-    case Quantity::position_min: return "position_min";
-    case Quantity::mean_velocity: return "mean_velocity";
-    case Quantity::peak_force: return "peak_force";
-    case Quantity::settle_periods: return "settle_periods";
-    case Quantity::displacement: return "displacement";
-    case Quantity::rotation: return "rotation";
-  }
-  return "?";
-}
-
-int BodySpec::find_marker(const std::string& marker) const {
-  for (std::size_t i = 0; i < markers.size(); ++i)
-    if (markers[i].name == marker) return static_cast<int>(i);
+namespace {
+// The index of the item called `name`, or -1.
+template <typename T>
+int index_of(const std::vector<T>& items, const std::string& name) {
+  for (std::size_t i = 0; i < items.size(); ++i)
+    if (items[i].name == name) return static_cast<int>(i);
   return -1;
 }
+}  // namespace
+
+int BodySpec::find_marker(const std::string& marker) const { return index_of(markers, marker); }
 
 int Machine::find_body(const std::string& body) const {
-  for (std::size_t i = 0; i < bodies.size(); ++i)
-    if (bodies[i].name == body) return static_cast<int>(i);
-  return kGroundBody - 1;
+  const int i = index_of(bodies, body);
+  return i >= 0 ? i : kGroundBody - 1;
 }
 
-int Machine::find_force(const std::string& force) const {
-  for (std::size_t i = 0; i < forces.size(); ++i)
-    if (forces[i].name == force) return static_cast<int>(i);
-  return -1;
-}
-
-int Machine::find_case(const std::string& c) const {
-  for (std::size_t i = 0; i < cases.size(); ++i)
-    if (cases[i].name == c) return static_cast<int>(i);
-  return -1;
-}
+int Machine::find_force(const std::string& force) const { return index_of(forces, force); }
+int Machine::find_case(const std::string& c) const { return index_of(cases, c); }
 
 std::vector<std::string> Machine::output_names() const {
   std::vector<std::string> names;

@@ -49,10 +49,9 @@ void MachineReader::read_cases() {
     claim(taken, c.name, r, "name", "load case");
     c.where = location(*t, r.context());
     const std::string type = r.string("type");
-    if (type == "static") c.kind = CaseKind::static_equilibrium;
-    else if (type == "periodic") c.kind = CaseKind::periodic;
-    else if (type == "transient") c.kind = CaseKind::transient;
-    else r.fail("type", fmt::format("unknown load case type '{}'; choose static, periodic or transient", type));
+    const auto kind = case_kind_from_string(type);
+    if (!kind) r.fail("type", fmt::format("unknown load case type '{}'; choose static, periodic or transient", type));
+    c.kind = *kind;
     switch (c.kind) {
       case CaseKind::static_equilibrium: r.reject_unknown_keys(joined({&kCommonCaseKeys, &kStaticKeys})); break;
       case CaseKind::periodic: r.reject_unknown_keys(joined({&kCommonCaseKeys, &kDynamicKeys, &kPeriodicKeys})); break;
@@ -234,20 +233,9 @@ void MachineReader::read_outputs() {
 void MachineReader::read_output_target(const TomlReader& r, OutputSpec& o) {
   const std::string q = r.string("quantity");
   const CaseKind kind = m_.cases[static_cast<std::size_t>(o.load_case)].kind;
-  static const std::vector<std::pair<std::string, Quantity>> quantities = {
-      {"a_hv", Quantity::a_hv},           {"a_hw", Quantity::a_hw},
-      {"a_rms", Quantity::a_rms},         {"a_peak", Quantity::a_peak},
-      {"position_max", Quantity::position_max}, {"position_min", Quantity::position_min},
-      {"mean_velocity", Quantity::mean_velocity}, {"peak_force", Quantity::peak_force},
-      {"settle_periods", Quantity::settle_periods}, {"displacement", Quantity::displacement},
-      {"rotation", Quantity::rotation}};
-  const auto it = std::find_if(quantities.begin(), quantities.end(), [&](const auto& e) { return e.first == q; });
-  if (it == quantities.end()) {
-    std::string list;
-    for (const auto& e : quantities) list += (list.empty() ? "" : ", ") + e.first;
-    r.fail("quantity", fmt::format("unknown quantity '{}'; choose one of: {}", q, list));
-  }
-  o.quantity = it->second;
+  const auto quantity = quantity_from_string(q);
+  if (!quantity) r.fail("quantity", fmt::format("unknown quantity '{}'; choose one of: {}", q, join_names(quantity_names())));
+  o.quantity = *quantity;
   const bool is_static = kind == CaseKind::static_equilibrium;
   const bool static_quantity = o.quantity == Quantity::displacement || o.quantity == Quantity::rotation;
   if (is_static != static_quantity)

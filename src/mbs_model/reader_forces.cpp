@@ -7,15 +7,6 @@
 
 namespace solspace::mbs_model {
 
-namespace {
-std::optional<ForceKind> force_kind(const std::string& s) {
-  for (ForceKind k : {ForceKind::spring_damper, ForceKind::bushing, ForceKind::impact, ForceKind::point_force,
-                      ForceKind::operator_hand})
-    if (to_string(k) == s) return k;
-  return std::nullopt;
-}
-}  // namespace
-
 void MachineReader::read_forces() {
   std::vector<std::string> taken;
   std::size_t index = 0;
@@ -27,7 +18,7 @@ void MachineReader::read_forces() {
     TomlReader r(*t, file_, fmt::format("[[force]] '{}'", f.name));
     claim(taken, f.name, r, "name", "force element");
     const std::string type = r.string("type");
-    const auto kind = force_kind(type);
+    const auto kind = force_kind_from_string(type);
     if (!kind)
       r.fail("type", fmt::format("unknown force element type '{}'; choose spring_damper, bushing, impact, point_force "
                                  "or operator",
@@ -140,10 +131,9 @@ OperatorSpec MachineReader::read_operator(const TomlReader& r, const ForceSpec& 
   o.stiffness = vector2(r, "stiffness");
   o.damping = vector2_or(r, "damping", 0.0, 0.0);
   const std::string anchor = r.string_or("anchor", "hold");
-  if (anchor == "hold") o.anchor = mbs::AnchorMotion::hold;
-  else if (anchor == "follow") o.anchor = mbs::AnchorMotion::follow;
-  else if (anchor == "path") o.anchor = mbs::AnchorMotion::path;
-  else r.fail("anchor", fmt::format("unknown anchor motion '{}'; choose hold, follow or path", anchor));
+  const auto motion = mbs::anchor_motion_from_string(anchor);
+  if (!motion) r.fail("anchor", fmt::format("unknown anchor motion '{}'; choose hold, follow or path", anchor));
+  o.anchor = *motion;
   if (o.anchor == mbs::AnchorMotion::follow) {
     o.follow = point(r, "follow");
     o.follow_gain = number_or(r, "follow_gain", 0.5);

@@ -8,15 +8,6 @@
 
 namespace solspace::mbs_model {
 
-namespace {
-std::optional<JointKind> joint_kind(const std::string& s) {
-  for (JointKind k : {JointKind::free, JointKind::translational, JointKind::revolute, JointKind::prismatic,
-                      JointKind::fixed, JointKind::slider_crank})
-    if (to_string(k) == s) return k;
-  return std::nullopt;
-}
-}  // namespace
-
 void MachineReader::read_joints() {
   std::vector<std::string> taken;
   std::size_t index = 0;
@@ -24,7 +15,7 @@ void MachineReader::read_joints() {
     ++index;
     TomlReader first(*t, file_, fmt::format("[[joint]] #{}", index));
     const std::string type = first.string("type");
-    const auto kind = joint_kind(type);
+    const auto kind = joint_kind_from_string(type);
     if (!kind)
       first.fail("type", fmt::format("unknown joint type '{}'; choose free, translational, revolute, prismatic, fixed "
                                      "or slider_crank",

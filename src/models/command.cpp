@@ -196,6 +196,87 @@ bool is_executable_file(const fs::path& p) {
   return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
 }
 
+// The simulator's input: rows [first, first+count) of `designs`, with ids from 0.
+std::string input_csv(const std::vector<std::string>& variables, const Matrix& designs, Eigen::Index first,
+                      Eigen::Index count) {
+  std::vector<std::string> header = {"id"};
+  header.insert(header.end(), variables.begin(), variables.end());
+  CsvWriter w(header);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    w.field(static_cast<long long>(i));
+    for (Eigen::Index j = 0; j < designs.cols(); ++j) w.field(designs(first + i, j));
+    w.end_row();
+  }
+  return w.str();
+}
+
+// Why a process failed as a whole; empty when it ran and exited with 0.
+// `kept` names the kept batch folder, `err_note` adds the tail of stderr.
+std::string process_failure(const ProcessResult& pr, std::chrono::milliseconds timeout, const std::string& kept,
+                            const std::string& err_note) {
+  if (!pr.started) return fmt::format("command could not be started: {}{}", pr.spawn_error, kept);
+  if (pr.timed_out) return fmt::format("command timed out after {} s{}", static_cast<double>(timeout.count()) / 1000.0, kept);
+  if (pr.signal) return fmt::format("command killed by signal {}{}", pr.signal, err_note);
+  if (pr.exit_status != 0) return fmt::format("command exited with status {}{}", pr.exit_status, err_note);
+  return "";
+}
+
+// The QoIs of rows [first, first+count) from the output table (by id, with
+// `id_col` its id column) into `out`; a row missing, given twice, reporting
+// an error or with a QoI that is not a finite number fails its design.
+void take_results(const CsvTable& t, std::size_t id_col, const std::vector<std::string>& qois, Eigen::Index first,
+                  Eigen::Index count, EvaluationBatch& out) {
+  std::vector<std::optional<std::size_t>> qcol(qois.size());
+  for (std::size_t q = 0; q < qois.size(); ++q) qcol[q] = t.column(qois[q]);
+  const auto err_col = t.column("error");
+
+  // Rows by id; an id given twice is not trusted (which row would be right?).
+  constexpr long long kTwice = -2;
+  std::vector<long long> row_of(static_cast<std::size_t>(count), -1);
+  std::vector<int> rows_of(static_cast<std::size_t>(count), 0);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    auto id = parse_double(t.rows[r][id_col]);
+    if (!id || *id < 0 || *id >= static_cast<double>(count) || *id != std::floor(*id)) continue;
+    const auto k = static_cast<std::size_t>(*id);
+    ++rows_of[k];
+    row_of[k] = rows_of[k] == 1 ? static_cast<long long>(r) : kTwice;
+  }
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const auto gi = static_cast<std::size_t>(first + i);
+    const long long r = row_of[static_cast<std::size_t>(i)];
+    if (r == kTwice) {
+      out.fail(gi, fmt::format("the command's output has {} rows for id {}", rows_of[static_cast<std::size_t>(i)], i));
+      continue;
+    }
+    if (r < 0) {
+      out.fail(gi, fmt::format("no result row for id {} in the command's output", i));
+      continue;
+    }
+    const auto& row = t.rows[static_cast<std::size_t>(r)];
+    if (err_col && !row[*err_col].empty()) {
+      out.fail(gi, fmt::format("command reported: {}", row[*err_col]));
+      continue;
+    }
+    for (std::size_t q = 0; q < qois.size(); ++q) {
+      if (!qcol[q]) {
+        out.fail(gi, fmt::format("the command's output has no column '{}'", qois[q]));
+        break;
+      }
+      const std::string& text = row[*qcol[q]];
+      auto v = parse_double(text);
+      if (!v) {
+        out.fail(gi, fmt::format("QoI '{}' is not a number: '{}'", qois[q], text));
+        break;
+      }
+      if (!std::isfinite(*v)) {
+        out.fail(gi, fmt::format("QoI '{}' is {}", qois[q], std::isnan(*v) ? "NaN" : "infinite"));
+        break;
+      }
+      out.values(first + i, static_cast<Eigen::Index>(q)) = *v;
+    }
+  }
+}
+
 }  // namespace
 
 std::string check_command_line(const std::string& command, const fs::path& working_directory) {
@@ -297,15 +378,7 @@ bool CommandModel::run_batch(const Matrix& designs, Eigen::Index first, Eigen::I
 
   const fs::path input = dir / "input.csv";
   const fs::path output = dir / "output.csv";
-  std::vector<std::string> header = {"id"};
-  header.insert(header.end(), spec.variables.begin(), spec.variables.end());
-  CsvWriter w(header);
-  for (Eigen::Index i = 0; i < count; ++i) {
-    w.field(static_cast<long long>(i));
-    for (Eigen::Index j = 0; j < designs.cols(); ++j) w.field(designs(first + i, j));
-    w.end_row();
-  }
-  write_file_atomically(input, w.str());
+  write_file_atomically(input, input_csv(spec.variables, designs, first, count));
 
   std::string cmd = replace_all(spec.command, "{input}", shell_quote(input.string()));
   cmd = replace_all(cmd, "{output}", shell_quote(output.string()));
@@ -320,22 +393,8 @@ bool CommandModel::run_batch(const Matrix& designs, Eigen::Index first, Eigen::I
   // The batch folder is named only when it is kept: otherwise it is gone when the reason is read.
   const std::string kept = spec.keep_files ? fmt::format("; batch folder {}", dir.string()) : "";
   const std::string err_note = fmt::format("{}{}", err_tail.empty() ? "" : fmt::format(" (stderr: {})", err_tail), kept);
-  if (!pr.started) {
-    reason = fmt::format("command could not be started: {}{}", pr.spawn_error, kept);
-    return false;
-  }
-  if (pr.timed_out) {
-    reason = fmt::format("command timed out after {} s{}", static_cast<double>(spec.timeout.count()) / 1000.0, kept);
-    return false;
-  }
-  if (pr.signal) {
-    reason = fmt::format("command killed by signal {}{}", pr.signal, err_note);
-    return false;
-  }
-  if (pr.exit_status != 0) {
-    reason = fmt::format("command exited with status {}{}", pr.exit_status, err_note);
-    return false;
-  }
+  reason = process_failure(pr, spec.timeout, kept, err_note);
+  if (!reason.empty()) return false;
 
   CsvTable t;
   try {
@@ -352,55 +411,7 @@ bool CommandModel::run_batch(const Matrix& designs, Eigen::Index first, Eigen::I
     reason = fmt::format("output.csv has no 'id' column{}", kept);
     return false;
   }
-  std::vector<std::optional<std::size_t>> qcol(spec.qois.size());
-  for (std::size_t q = 0; q < spec.qois.size(); ++q) qcol[q] = t.column(spec.qois[q]);
-  const auto err_col = t.column("error");
-
-  // Rows by id; an id given twice is not trusted (which row would be right?).
-  constexpr long long kTwice = -2;
-  std::vector<long long> row_of(static_cast<std::size_t>(count), -1);
-  std::vector<int> rows_of(static_cast<std::size_t>(count), 0);
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    auto id = parse_double(t.rows[r][*id_col]);
-    if (!id || *id < 0 || *id >= static_cast<double>(count) || *id != std::floor(*id)) continue;
-    const auto k = static_cast<std::size_t>(*id);
-    ++rows_of[k];
-    row_of[k] = rows_of[k] == 1 ? static_cast<long long>(r) : kTwice;
-  }
-  for (Eigen::Index i = 0; i < count; ++i) {
-    const auto gi = static_cast<std::size_t>(first + i);
-    const long long r = row_of[static_cast<std::size_t>(i)];
-    if (r == kTwice) {
-      out.fail(gi, fmt::format("the command's output has {} rows for id {}", rows_of[static_cast<std::size_t>(i)], i));
-      continue;
-    }
-    if (r < 0) {
-      out.fail(gi, fmt::format("no result row for id {} in the command's output", i));
-      continue;
-    }
-    const auto& row = t.rows[static_cast<std::size_t>(r)];
-    if (err_col && !row[*err_col].empty()) {
-      out.fail(gi, fmt::format("command reported: {}", row[*err_col]));
-      continue;
-    }
-    for (std::size_t q = 0; q < spec.qois.size(); ++q) {
-      if (!qcol[q]) {
-        out.fail(gi, fmt::format("the command's output has no column '{}'", spec.qois[q]));
-        break;
-      }
-      const std::string& text = row[*qcol[q]];
-      auto v = parse_double(text);
-      if (!v) {
-        out.fail(gi, fmt::format("QoI '{}' is not a number: '{}'", spec.qois[q], text));
-        break;
-      }
-      if (!std::isfinite(*v)) {
-        out.fail(gi, fmt::format("QoI '{}' is {}", spec.qois[q], std::isnan(*v) ? "NaN" : "infinite"));
-        break;
-      }
-      out.values(first + i, static_cast<Eigen::Index>(q)) = *v;
-    }
-  }
+  take_results(t, *id_col, spec.qois, first, count, out);
   return true;
 }
 

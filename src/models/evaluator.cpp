@@ -2,26 +2,24 @@
 
 #include <algorithm>
 #include <atomic>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "solspace/core/csv.hpp"
+#include "solspace/core/enum_names.hpp"
+#include "solspace/core/error.hpp"
 #include "solspace/core/interrupt.hpp"
+#include "solspace/core/parallel.hpp"
 
 namespace solspace {
 
-std::string to_string(ThreadSafety t) {
-  switch (t) {
-    case ThreadSafety::none: return "none";
-    case ThreadSafety::basic: return "basic";
-    case ThreadSafety::constant: return "constant";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<ThreadSafety> kThreadSafety[] = {
+    {ThreadSafety::none, "none"}, {ThreadSafety::basic, "basic"}, {ThreadSafety::constant, "constant"}};
+}  // namespace
+
+std::string to_string(ThreadSafety t) { return std::string(name_of(kThreadSafety, t)); }
 
 std::string time_series_csv(const TimeSeries& s) {
   CsvWriter w(s.names);
@@ -40,7 +38,15 @@ const std::vector<double>& TimeSeries::column(std::string_view name) const {
   return columns[static_cast<std::size_t>(it - names.begin())];
 }
 
+void Model::check_inputs(const Matrix& designs) const {
+  const auto columns = static_cast<std::size_t>(designs.cols());
+  if (designs.rows() > 0 && columns != inputs())
+    throw InputError(fmt::format("{} model: the designs have {} columns, but the model takes {} inputs ({})", name(),
+                                 columns, inputs(), fmt::join(input_names(), ", ")));
+}
+
 EvaluationBatch Model::evaluate(const Matrix& designs) const {
+  check_inputs(designs);
   EvaluationBatch out;
   out.resize(static_cast<std::size_t>(designs.rows()), outputs());
   impl_->evaluate(designs, out);
@@ -59,7 +65,7 @@ Evaluator::Evaluator(Model model, EvaluatorOptions options) : model_(std::move(m
   std::string why;
   if (model_.empty()) throw std::invalid_argument("Evaluator: empty model");
   if (!options_.IsValid(&why)) throw std::invalid_argument("EvaluatorOptions: " + why);
-  threads_ = options_.threads ? options_.threads : std::max(1U, std::thread::hardware_concurrency());
+  threads_ = resolve_threads(options_.threads);
   if (model_.thread_safety() == ThreadSafety::none) threads_ = 1;
   if (model_.thread_safety() == ThreadSafety::basic) {
     copies_.reserve(threads_);
@@ -102,6 +108,7 @@ void Evaluator::evaluate_range(const Model& model, const Matrix& designs, std::s
 }
 
 EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
+  model_.check_inputs(designs);
   const auto n = static_cast<std::size_t>(designs.rows());
   EvaluationBatch out;
   out.resize(n, names_.size());
@@ -111,68 +118,28 @@ EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
   // Enough chunks that every worker gets work and the load balances.
   chunk = std::max<std::size_t>(1, std::min(chunk, (n + 4 * threads_ - 1) / (4 * threads_)));
   const std::size_t chunks = (n + chunk - 1) / chunk;
-  const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(threads_, chunks));
 
-  std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
-  std::mutex m;
-  std::condition_variable cv;
-  std::atomic<unsigned> running{workers};
-  // An abort or an interrupt in one worker stops them all; the first is rethrown here.
-  std::atomic<bool> stop{false};
-  std::exception_ptr stopped_by;
-  std::mutex stopped_mutex;
-
-  auto work = [&](unsigned w) {
-    const Model& model = copies_.empty() ? model_ : copies_[w];
-    for (;;) {
-      if (stop.load() || interrupt_signal()) break;
-      const std::size_t c = next.fetch_add(1);
-      if (c >= chunks) break;
-      const std::size_t first = c * chunk;
-      const std::size_t count = std::min(chunk, n - first);
-      try {
-        evaluate_range(model, designs, first, count, out);
-      } catch (...) {
-        std::lock_guard lock(stopped_mutex);
-        if (!stopped_by) stopped_by = std::current_exception();
-        stop.store(true);
-        break;
-      }
-      done.fetch_add(count);
-    }
-    if (running.fetch_sub(1) == 1) {
-      std::lock_guard lock(m);
-      cv.notify_all();
-    }
-  };
-
-  const auto t0 = std::chrono::steady_clock::now();
-  auto report = [&] {
-    if (!options_.progress) return;
-    EvaluationProgress p;
-    p.done = done.load();
-    p.total = n;
-    p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    options_.progress(p);
-  };
-
-  if (workers == 1 && !options_.progress) {
-    work(0);
-  } else {
-    std::vector<std::jthread> pool;
-    pool.reserve(workers);
-    for (unsigned w = 0; w < workers; ++w) pool.emplace_back(work, w);
-    std::unique_lock lock(m);
-    for (bool finished = false; !finished;) {
-      finished = cv.wait_for(lock, options_.progress_interval, [&] { return running.load() == 0; });
-      lock.unlock();
-      report();  // the last report, after every worker is done, shows the total
-      lock.lock();
-    }
+  ParallelOptions po;
+  po.threads = threads_;
+  po.progress_interval = options_.progress_interval;
+  if (options_.progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    po.progress = [&, t0] {
+      EvaluationProgress p;
+      p.done = done.load();
+      p.total = n;
+      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      options_.progress(p);
+    };
   }
-  if (stopped_by) std::rethrow_exception(stopped_by);
-  throw_if_interrupted();
+  // An abort or an interrupt stops every worker; parallel_for rethrows it.
+  parallel_for(chunks, po, [&](std::size_t c, unsigned worker) {
+    const std::size_t first = c * chunk;
+    const std::size_t count = std::min(chunk, n - first);
+    evaluate_range(copies_.empty() ? model_ : copies_[worker], designs, first, count, out);
+    done.fetch_add(count);
+  });
   evaluations_ += n;
   return out;
 }

@@ -20,6 +20,17 @@ constexpr Field kFields[] = {{"D", &MountGeometry::D},       {"t", &MountGeometr
 
 double chord(double radius, double offset) { return offset < radius ? std::sqrt(radius * radius - offset * offset) : 0.0; }
 
+// The bonded length of the layer on one arm: its faces lie at `face` (on the
+// core) and `face + thickness` (on the lug) from the arm's axis, the arm's tip
+// at radius r_tip; the other arm's face and layer thickness bound it inside,
+// the relief radius r_c too.
+double bonded_length(double r_tip, double r_c, double face, double thickness, double other_face, double other_thickness) {
+  const double at_core = face, at_lug = face + thickness;
+  const double core = chord(r_tip, at_core) - std::max(other_face, chord(r_c, at_core));
+  const double lug = chord(r_tip, at_lug) - std::max(other_face + other_thickness, chord(r_c, at_lug));
+  return std::min(core, lug);
+}
+
 }  // namespace
 
 const std::vector<std::string>& MountGeometry::parameter_names() {
@@ -56,21 +67,10 @@ std::string MountGeometry::Summary() const {
 // It is bonded to the core from the relief radius to the arm's tip (radius
 // R - g_x) and to the lug from the lug's corner (x = h2/2 + t_l2) to where its
 // face meets that tip radius. The shorter of the two is the bonded length.
-double MountGeometry::bonded_length_horizontal() const {
-  const double r_tip = D / 2 - g_x;
-  const double z_core = h1 / 2, z_lug = h1 / 2 + t_l1;
-  const double core = chord(r_tip, z_core) - std::max(h2 / 2, chord(r_c, z_core));
-  const double lug = chord(r_tip, z_lug) - std::max(h2 / 2 + t_l2, chord(r_c, z_lug));
-  return std::min(core, lug);
-}
+double MountGeometry::bonded_length_horizontal() const { return bonded_length(D / 2 - g_x, r_c, h1 / 2, t_l1, h2 / 2, t_l2); }
 
-double MountGeometry::bonded_length_vertical() const {
-  const double r_tip = D / 2 - g_z;
-  const double x_core = h2 / 2, x_lug = h2 / 2 + t_l2;
-  const double core = chord(r_tip, x_core) - std::max(h1 / 2, chord(r_c, x_core));
-  const double lug = chord(r_tip, x_lug) - std::max(h1 / 2 + t_l1, chord(r_c, x_lug));
-  return std::min(core, lug);
-}
+// The same on the vertical arm, along z at x in [h2/2, h2/2 + t_l2].
+double MountGeometry::bonded_length_vertical() const { return bonded_length(D / 2 - g_z, r_c, h2 / 2, t_l2, h1 / 2, t_l1); }
 
 bool MountGeometry::IsValid(std::string* why) const {
   auto fail = [&](std::string message) {

@@ -21,23 +21,12 @@ std::string known_parameters() {
 
 bool RubberMountOptions::IsValid(std::string* why) const {
   std::string reason;
-  if (!material.IsValid(&reason)) {
-    if (why) *why = "material: " + reason;
-    return false;
-  }
-  if (!mesh.IsValid(&reason)) {
-    if (why) *why = "mesh: " + reason;
-    return false;
-  }
-  if (!solver.IsValid(&reason)) {
-    if (why) *why = "solver: " + reason;
-    return false;
-  }
-  if (!reference.IsValid(&reason)) {
-    if (why) *why = "reference geometry: " + reason;
-    return false;
-  }
-  return true;
+  auto valid = [&](bool ok, const char* part) {
+    if (!ok && why) *why = part + (": " + reason);
+    return ok;
+  };
+  return valid(material.IsValid(&reason), "material") && valid(mesh.IsValid(&reason), "mesh") &&
+         valid(solver.IsValid(&reason), "solver") && valid(reference.IsValid(&reason), "reference geometry");
 }
 
 RubberMountModel::RubberMountModel(RubberMountOptions options, const std::vector<std::string>& variables)
@@ -98,9 +87,9 @@ Model make_rubber_mount_model(const ModelContext& context) {
   if (layers < 0 || layers > 1000) r.fail("layers", fmt::format("expected 0 (automatic) or a positive count, got {}", layers));
   o.mesh.layers = static_cast<int>(layers);
   const std::string element = r.string_or("element", "tet10");
-  if (element == "tet10") o.mesh.element = fem::ElementType::tet10;
-  else if (element == "tet4") o.mesh.element = fem::ElementType::tet4;
-  else r.fail("element", fmt::format("expected \"tet10\" or \"tet4\", got \"{}\"", element));
+  const auto type = fem::element_type_from_string(element);
+  if (!type) r.fail("element", fmt::format("expected \"tet10\" or \"tet4\", got \"{}\"", element));
+  o.mesh.element = *type;
   o.material.youngs_modulus = r.number_or("youngs_modulus", o.material.youngs_modulus);
   o.material.poisson_ratio = r.number_or("poisson_ratio", o.material.poisson_ratio);
   if (const toml::table* ref = r.optional_table("reference")) {
@@ -122,7 +111,7 @@ Model make_rubber_mount_model(const ModelContext& context) {
     names.push_back(v.name);
   }
   try {
-    return RubberMountModel(std::move(o), names);
+    return Model(RubberMountModel(std::move(o), names));
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", context.file, e.what()));
   }

@@ -120,121 +120,137 @@ std::vector<int> tags_of(const std::vector<DimTags>& map, std::size_t first, std
   return tags;
 }
 
-}  // namespace
+// The faces of each part after fragmenting them together, so that shared
+// edges become single curves.
+struct Parts {
+  std::vector<int> rubber, housing, core;
+};
 
-MountMesh build_mount_mesh(const MountGeometry& g, const MountMeshOptions& options) {
-  std::string why;
-  if (!g.IsValid(&why)) throw std::invalid_argument("build_mount_mesh: invalid geometry: " + why);
-  if (!options.IsValid(&why)) throw std::invalid_argument("build_mount_mesh: " + why);
-  const auto t0 = std::chrono::steady_clock::now();
-  MountMesh out;
-  out.half_model = options.half_model;
-  out.one_quadrant = options.one_quadrant;
+Parts fragment(const Section& s) {
+  DimTags all = s.rubber;
+  append(all, s.housing);
+  append(all, s.core);
+  DimTags fragments;
+  std::vector<DimTags> map;
+  occ::fragment(all, {}, fragments, map);
+  occ::synchronize();
+  Parts p{tags_of(map, 0, s.rubber.size()), tags_of(map, s.rubber.size(), s.housing.size()),
+          tags_of(map, s.rubber.size() + s.housing.size(), s.core.size())};
+  for (int f : p.rubber)
+    if (std::binary_search(p.housing.begin(), p.housing.end(), f) || std::binary_search(p.core.begin(), p.core.end(), f))
+      throw fem::MeshError("the rubber section overlaps a metal part");
+  return p;
+}
+
+// The curves of the section where the rubber is bonded to each metal part.
+struct Bonds {
+  std::set<int> housing, core;
+};
+
+Bonds bonded_curves(const Parts& p) {
+  const auto rubber_curves = boundary_curves(p.rubber);
+  const auto housing_curves = boundary_curves(p.housing);
+  const auto core_curves = boundary_curves(p.core);
+  Bonds b;
+  for (int c : rubber_curves) {
+    if (housing_curves.count(c)) b.housing.insert(c);
+    if (core_curves.count(c)) b.core.insert(c);
+  }
+  if (b.housing.empty() || b.core.empty()) throw fem::MeshError("the rubber is not bonded to both metal parts");
+  return b;
+}
+
+// The tops of `layers` layers along the axis as fractions of the length,
+// graded towards the free end faces where the layers bulge: geometric
+// heights with ratio `grading`.
+std::vector<double> graded_heights(int layers, double grading) {
+  std::vector<double> heights;
+  double total = 0.0, h = 1.0;
+  std::vector<double> w;
+  for (int i = 0; i < layers; ++i, h /= grading) w.push_back(h);
+  for (double x : w) total += x;
+  double acc = 0.0;
+  for (double x : w) heights.push_back((acc += x) / total);
+  heights.back() = 1.0;
+  return heights;
+}
+
+// Only the rubber is meshed: the metal faces go (their curves stay), and the
+// rubber section is extruded along the axis, one half or both.
+void extrude_rubber(const Parts& p, const MountGeometry& g, const MountMeshOptions& options) {
+  DimTags metal;
+  for (int f : p.housing) metal.push_back({2, f});
+  for (int f : p.core) metal.push_back({2, f});
+  occ::remove(metal, /*recursive=*/false);
+  DimTags sources;
+  for (int f : p.rubber) sources.push_back({2, f});
+  // The mount's y is OCC's -z, so that extruding along -z gives y >= 0 (a
+  // proper rotation of the axes, keeping the elements' orientation).
+  DimTags extruded;
   const int layers = options.layer_count(g);  // per half
+  const std::vector<int> counts(static_cast<std::size_t>(layers), 1);
+  const std::vector<double> heights = graded_heights(layers, options.layer_grading);
+  occ::extrude(sources, 0.0, 0.0, -g.t / 2, extruded, counts, heights, /*recombine=*/false);
+  if (!options.half_model) occ::extrude(sources, 0.0, 0.0, g.t / 2, extruded, counts, heights, false);
+  occ::synchronize();
+}
 
-  fem::GmshSession session;
-  out.wait_seconds = session.wait_seconds();
-  std::vector<int> housing_surfaces, core_surfaces;
-  session.run("building and meshing the rubber mount", [&] {
-    const Section s = build_section(g, options.one_quadrant);
-    // Fragment everything so that shared edges become single curves.
-    DimTags all = s.rubber;
-    append(all, s.housing);
-    append(all, s.core);
-    DimTags fragments;
-    std::vector<DimTags> map;
-    occ::fragment(all, {}, fragments, map);
-    occ::synchronize();
-    const auto rubber = tags_of(map, 0, s.rubber.size());
-    const auto housing = tags_of(map, s.rubber.size(), s.housing.size());
-    const auto core = tags_of(map, s.rubber.size() + s.housing.size(), s.core.size());
-    for (int f : rubber)
-      if (std::binary_search(housing.begin(), housing.end(), f) || std::binary_search(core.begin(), core.end(), f))
-        throw fem::MeshError("the rubber section overlaps a metal part");
-    const auto rubber_curves = boundary_curves(rubber);
-    const auto housing_curves = boundary_curves(housing);
-    const auto core_curves = boundary_curves(core);
-    std::set<int> bonded_housing, bonded_core;
-    for (int c : rubber_curves) {
-      if (housing_curves.count(c)) bonded_housing.insert(c);
-      if (core_curves.count(c)) bonded_core.insert(c);
+// The extruded surfaces bonded to each metal part: a side surface of the
+// extrusion contains the curve it was swept from.
+void bonded_surfaces(const Parts& p, const Bonds& bonds, std::vector<int>& housing, std::vector<int>& core) {
+  DimTags surfaces;
+  gmsh::model::getEntities(surfaces, 2);
+  for (const auto& [dim, tag] : surfaces) {
+    if (std::binary_search(p.rubber.begin(), p.rubber.end(), tag)) continue;  // a source face (mid-plane or end)
+    DimTags b;
+    gmsh::model::getBoundary({{dim, tag}}, b, false, false, false);
+    for (const auto& c : b) {
+      if (bonds.housing.count(std::abs(c.second))) housing.push_back(tag);
+      if (bonds.core.count(std::abs(c.second))) core.push_back(tag);
     }
-    if (bonded_housing.empty() || bonded_core.empty())
-      throw fem::MeshError("the rubber is not bonded to both metal parts");
-    // Only the rubber is meshed: drop the metal faces, keep their curves.
-    DimTags metal;
-    for (int f : housing) metal.push_back({2, f});
-    for (int f : core) metal.push_back({2, f});
-    occ::remove(metal, /*recursive=*/false);
-    DimTags sources;
-    for (int f : rubber) sources.push_back({2, f});
-    // The mount's y is OCC's -z, so that extruding along -z gives y >= 0 (a
-    // proper rotation of the axes, keeping the elements' orientation).
-    DimTags extruded;
-    // Layers along the axis, graded towards the free end faces where the
-    // layers bulge: geometric heights with ratio layer_grading.
-    std::vector<int> counts(static_cast<std::size_t>(layers), 1);
-    std::vector<double> heights;
-    {
-      double total = 0.0, h = 1.0;
-      std::vector<double> w;
-      for (int i = 0; i < layers; ++i, h /= options.layer_grading) w.push_back(h);
-      for (double x : w) total += x;
-      double acc = 0.0;
-      for (double x : w) heights.push_back((acc += x) / total);
-      heights.back() = 1.0;
+  }
+}
+
+// Element sizes: refined towards the corners of the rubber section, where
+// the bonded lines meet free surfaces and the stress is singular. gmsh's
+// options are global: every one this mesh depends on is set.
+void set_mesh_options(const Parts& p, const MountGeometry& g, const MountMeshOptions& options) {
+  if (options.corner_size_ratio < 1.0) {
+    std::set<int> corner_points;
+    for (int f : p.rubber) {
+      DimTags pts;
+      gmsh::model::getBoundary({{2, f}}, pts, false, false, /*recursive=*/true);
+      for (const auto& pt : pts)
+        if (pt.first == 0) corner_points.insert(std::abs(pt.second));
     }
-    occ::extrude(sources, 0.0, 0.0, -g.t / 2, extruded, counts, heights, /*recombine=*/false);
-    if (!options.half_model) occ::extrude(sources, 0.0, 0.0, g.t / 2, extruded, counts, heights, false);
-    occ::synchronize();
-    // A side surface of the extrusion contains the curve it was swept from.
-    DimTags surfaces;
-    gmsh::model::getEntities(surfaces, 2);
-    for (const auto& [dim, tag] : surfaces) {
-      if (std::binary_search(rubber.begin(), rubber.end(), tag)) continue;  // a source face (mid-plane or end)
-      DimTags b;
-      gmsh::model::getBoundary({{dim, tag}}, b, false, false, false);
-      for (const auto& c : b) {
-        if (bonded_housing.count(std::abs(c.second))) housing_surfaces.push_back(tag);
-        if (bonded_core.count(std::abs(c.second))) core_surfaces.push_back(tag);
-      }
-    }
-    // Refine towards the corners of the rubber section, where the bonded
-    // lines meet free surfaces and the stress is singular.
-    if (options.corner_size_ratio < 1.0) {
-      std::set<int> corner_points;
-      for (int f : rubber) {
-        DimTags pts;
-        gmsh::model::getBoundary({{2, f}}, pts, false, false, /*recursive=*/true);
-        for (const auto& p : pts)
-          if (p.first == 0) corner_points.insert(std::abs(p.second));
-      }
-      const int distance = gmsh::model::mesh::field::add("Distance");
-      gmsh::model::mesh::field::setNumbers(distance, "PointsList", std::vector<double>(corner_points.begin(), corner_points.end()));
-      const int threshold = gmsh::model::mesh::field::add("Threshold");
-      const double layer = std::min(g.t_l1, g.t_l2);
-      gmsh::model::mesh::field::setNumber(threshold, "InField", distance);
-      gmsh::model::mesh::field::setNumber(threshold, "SizeMin", options.size * options.corner_size_ratio);
-      gmsh::model::mesh::field::setNumber(threshold, "SizeMax", options.size);
-      gmsh::model::mesh::field::setNumber(threshold, "DistMin", 0.1 * layer);
-      gmsh::model::mesh::field::setNumber(threshold, "DistMax", 1.0 * layer);
-      gmsh::model::mesh::field::setAsBackgroundMesh(threshold);
-      gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
-    } else {
-      gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
-    }
-    gmsh::option::setNumber("Mesh.MeshSizeMax", options.size);
-    gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
-    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
-    // gmsh's options are global: set every one this mesh depends on.
-    gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay in the section
-    gmsh::option::setNumber("Mesh.RandomFactor", 1e-9);
-    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
-    gmsh::option::setNumber("Mesh.SecondOrderLinear", 0);  // mid-edge nodes on the curved bore and relief
-    gmsh::option::setNumber("Mesh.HighOrderOptimize", 0);
-    gmsh::model::mesh::generate(3);
-    if (options.element == fem::ElementType::tet10) gmsh::model::mesh::setOrder(2);
-  });
+    const int distance = gmsh::model::mesh::field::add("Distance");
+    gmsh::model::mesh::field::setNumbers(distance, "PointsList", std::vector<double>(corner_points.begin(), corner_points.end()));
+    const int threshold = gmsh::model::mesh::field::add("Threshold");
+    const double layer = std::min(g.t_l1, g.t_l2);
+    gmsh::model::mesh::field::setNumber(threshold, "InField", distance);
+    gmsh::model::mesh::field::setNumber(threshold, "SizeMin", options.size * options.corner_size_ratio);
+    gmsh::model::mesh::field::setNumber(threshold, "SizeMax", options.size);
+    gmsh::model::mesh::field::setNumber(threshold, "DistMin", 0.1 * layer);
+    gmsh::model::mesh::field::setNumber(threshold, "DistMax", 1.0 * layer);
+    gmsh::model::mesh::field::setAsBackgroundMesh(threshold);
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+  } else {
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  }
+  gmsh::option::setNumber("Mesh.MeshSizeMax", options.size);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay in the section
+  gmsh::option::setNumber("Mesh.RandomFactor", 1e-9);
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
+  gmsh::option::setNumber("Mesh.SecondOrderLinear", 0);  // mid-edge nodes on the curved bore and relief
+  gmsh::option::setNumber("Mesh.HighOrderOptimize", 0);
+}
+
+// The mesh in the mount's axes with its bonded and symmetry nodes.
+void take_mesh(fem::GmshSession& session, const std::vector<int>& housing_surfaces,
+               const std::vector<int>& core_surfaces, const MountGeometry& g, const MountMeshOptions& options,
+               MountMesh& out) {
   fem::GmshVolumeMesh volume = session.volume_mesh(options.element);
   std::set<int> housing_nodes, core_nodes;
   for (int s : housing_surfaces)
@@ -258,6 +274,32 @@ MountMesh build_mount_mesh(const MountGeometry& g, const MountMeshOptions& optio
         out.symmetry_nodes.push_back(n);
     }
   }
+}
+
+}  // namespace
+
+MountMesh build_mount_mesh(const MountGeometry& g, const MountMeshOptions& options) {
+  std::string why;
+  if (!g.IsValid(&why)) throw std::invalid_argument("build_mount_mesh: invalid geometry: " + why);
+  if (!options.IsValid(&why)) throw std::invalid_argument("build_mount_mesh: " + why);
+  const auto t0 = std::chrono::steady_clock::now();
+  MountMesh out;
+  out.half_model = options.half_model;
+  out.one_quadrant = options.one_quadrant;
+
+  fem::GmshSession session;
+  out.wait_seconds = session.wait_seconds();
+  std::vector<int> housing_surfaces, core_surfaces;
+  session.run("building and meshing the rubber mount", [&] {
+    const Parts parts = fragment(build_section(g, options.one_quadrant));
+    const Bonds bonds = bonded_curves(parts);
+    extrude_rubber(parts, g, options);
+    bonded_surfaces(parts, bonds, housing_surfaces, core_surfaces);
+    set_mesh_options(parts, g, options);
+    gmsh::model::mesh::generate(3);
+    if (options.element == fem::ElementType::tet10) gmsh::model::mesh::setOrder(2);
+  });
+  take_mesh(session, housing_surfaces, core_surfaces, g, options, out);
   out.mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

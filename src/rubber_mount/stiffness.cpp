@@ -9,7 +9,7 @@
 
 namespace solspace::rubber_mount {
 
-std::string MountStiffness::Brief() const {
+std::string MountStiffness::BriefReport() const {
   return fmt::format("c_x = {:.4f} kN/mm, c_z = {:.4f} kN/mm, c_ry = {:.4f} N m/deg ({} nodes, {} elements; mesh {:.3f} s, solve {:.3f} s)",
                      c_x, c_z, c_ry, nodes, elements, mesh_seconds, solve_seconds);
 }

@@ -9,6 +9,7 @@
 #include <boost/random/sobol.hpp>
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/toml_reader.hpp"
 
 namespace solspace {
@@ -25,11 +26,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 
 double to_unit(std::uint64_t bits) { return static_cast<double>(bits >> 11) * kTwoPow53Inv; }
 
-struct Entry {
-  SamplingMethod method;
-  std::string_view name;
-};
-constexpr Entry kMethods[] = {
+constexpr EnumName<SamplingMethod> kMethods[] = {
     {SamplingMethod::monte_carlo, "mc"},
     {SamplingMethod::latin_hypercube, "lhs"},
     {SamplingMethod::sobol, "sobol"},
@@ -104,23 +101,9 @@ Matrix sobol(std::size_t d, std::size_t n, std::uint64_t seed, SamplingMethod me
 
 }  // namespace
 
-std::string_view to_string(SamplingMethod m) {
-  for (const auto& e : kMethods)
-    if (e.method == m) return e.name;
-  return "?";
-}
-
-std::optional<SamplingMethod> sampling_method_from_string(std::string_view name) {
-  for (const auto& e : kMethods)
-    if (e.name == name) return e.method;
-  return std::nullopt;
-}
-
-std::vector<std::string> sampling_method_names() {
-  std::vector<std::string> v;
-  for (const auto& e : kMethods) v.emplace_back(e.name);
-  return v;
-}
+std::string_view to_string(SamplingMethod m) { return name_of(kMethods, m); }
+std::optional<SamplingMethod> sampling_method_from_string(std::string_view name) { return value_of(kMethods, name); }
+std::vector<std::string> sampling_method_names() { return enum_names(kMethods); }
 
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) { return splitmix64(seed ^ splitmix64(stream)); }
 

@@ -13,6 +13,7 @@
 #include <nlopt.hpp>
 
 #include "random.hpp"
+#include "solspace/core/enum_names.hpp"
 
 namespace solspace {
 
@@ -20,21 +21,17 @@ using surrogate_detail::derive_seed;
 using surrogate_detail::Rng;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-std::string_view to_string(GpKernel k) { return k == GpKernel::squared_exponential ? "squared_exponential" : "matern52"; }
+namespace {
+constexpr EnumName<GpKernel> kKernels[] = {{GpKernel::squared_exponential, "squared_exponential"},
+                                           {GpKernel::matern52, "matern52"},
+                                           {GpKernel::squared_exponential, "se"}};
+constexpr EnumName<GpMean> kMeans[] = {{GpMean::constant, "constant"}, {GpMean::linear, "linear"}};
+}  // namespace
 
-std::optional<GpKernel> parse_gp_kernel(std::string_view name) {
-  if (name == "se" || name == "squared_exponential") return GpKernel::squared_exponential;
-  if (name == "matern52") return GpKernel::matern52;
-  return std::nullopt;
-}
-
-std::string_view to_string(GpMean m) { return m == GpMean::constant ? "constant" : "linear"; }
-
-std::optional<GpMean> parse_gp_mean(std::string_view name) {
-  if (name == "constant") return GpMean::constant;
-  if (name == "linear") return GpMean::linear;
-  return std::nullopt;
-}
+std::string_view to_string(GpKernel k) { return name_of(kKernels, k); }
+std::optional<GpKernel> parse_gp_kernel(std::string_view name) { return value_of(kKernels, name); }
+std::string_view to_string(GpMean m) { return name_of(kMeans, m); }
+std::optional<GpMean> parse_gp_mean(std::string_view name) { return value_of(kMeans, name); }
 
 bool GpOptions::IsValid(std::string* why) const {
   auto fail = [&](std::string m) {

@@ -10,35 +10,23 @@
 #include <fmt/format.h>
 
 #include "random.hpp"
+#include "solspace/core/enum_names.hpp"
 
 namespace solspace {
 
 using surrogate_detail::derive_seed;
 using surrogate_detail::Rng;
 
-std::string_view to_string(Activation a) {
-  switch (a) {
-    case Activation::tanh: return "tanh";
-    case Activation::relu: return "relu";
-    case Activation::sigmoid: return "sigmoid";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<Activation> kActivations[] = {
+    {Activation::tanh, "tanh"}, {Activation::relu, "relu"}, {Activation::sigmoid, "sigmoid"}};
+constexpr EnumName<MlpSolver> kSolvers[] = {{MlpSolver::lbfgs, "lbfgs"}, {MlpSolver::adam, "adam"}};
+}  // namespace
 
-std::optional<Activation> parse_activation(std::string_view name) {
-  if (name == "tanh") return Activation::tanh;
-  if (name == "relu") return Activation::relu;
-  if (name == "sigmoid") return Activation::sigmoid;
-  return std::nullopt;
-}
-
-std::string_view to_string(MlpSolver s) { return s == MlpSolver::lbfgs ? "lbfgs" : "adam"; }
-
-std::optional<MlpSolver> parse_mlp_solver(std::string_view name) {
-  if (name == "lbfgs") return MlpSolver::lbfgs;
-  if (name == "adam") return MlpSolver::adam;
-  return std::nullopt;
-}
+std::string_view to_string(Activation a) { return name_of(kActivations, a); }
+std::optional<Activation> parse_activation(std::string_view name) { return value_of(kActivations, name); }
+std::string_view to_string(MlpSolver s) { return name_of(kSolvers, s); }
+std::optional<MlpSolver> parse_mlp_solver(std::string_view name) { return value_of(kSolvers, name); }
 
 bool MlpOptions::IsValid(std::string* why) const {
   auto fail = [&](std::string m) {

@@ -9,24 +9,24 @@
 
 #include <fmt/format.h>
 
-#include "parallel.hpp"
 #include "random.hpp"
+#include "solspace/core/csv.hpp"
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/error.hpp"
+#include "solspace/core/parallel.hpp"
 
 namespace solspace {
 
 using surrogate_detail::derive_seed;
 using surrogate_detail::name_hash;
-using surrogate_detail::parallel_for;
 using surrogate_detail::Rng;
 
-std::string_view to_string(SurrogateKind k) { return k == SurrogateKind::mlp ? "mlp" : "gp"; }
+namespace {
+constexpr EnumName<SurrogateKind> kKinds[] = {{SurrogateKind::mlp, "mlp"}, {SurrogateKind::gp, "gp"}};
+}  // namespace
 
-std::optional<SurrogateKind> parse_surrogate_kind(std::string_view name) {
-  if (name == "mlp") return SurrogateKind::mlp;
-  if (name == "gp") return SurrogateKind::gp;
-  return std::nullopt;
-}
+std::string_view to_string(SurrogateKind k) { return name_of(kKinds, k); }
+std::optional<SurrogateKind> parse_surrogate_kind(std::string_view name) { return value_of(kKinds, name); }
 
 bool SurrogateOptions::IsValid(std::string* why) const {
   std::string inner;
@@ -242,6 +242,22 @@ CrossValidationReport cross_validate(const TrainingData& data, const SurrogateOp
   report.accuracy = accuracy_report(data.output_names, data.requirements, data.outputs, report.predicted);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+std::string cross_validation_csv(const TrainingData& data, const CrossValidationReport& cv) {
+  std::vector<std::string> header{"line", "fold"};
+  for (const auto& q : data.output_names) {
+    header.push_back(q);
+    header.push_back(q + "_predicted");
+  }
+  CsvWriter w(header);
+  for (std::size_t i = 0; i < data.rows(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    w.field(static_cast<long long>(data.lines[i])).field(static_cast<long long>(cv.fold[i]));
+    for (Eigen::Index j = 0; j < data.outputs.cols(); ++j) w.field(data.outputs(r, j)).field(cv.predicted(r, j));
+    w.end_row();
+  }
+  return w.str();
 }
 
 }  // namespace solspace

@@ -242,16 +242,8 @@ GaussianProcess read_gp(const Reader& rd, const Json& j, const std::string& path
   }
 }
 
-}  // namespace
-
-Surrogate surrogate_from_json(std::string_view text, const std::string& source) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InputError(fmt::format("{}: not a valid surrogate file (corrupt JSON: {})", source, e.what()));
-  }
-  const Reader rd(source);
+// The file's format and version: InputError unless this solspace reads it.
+void check_format(const Reader& rd, const Json& j, const std::string& source) {
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string())
     throw InputError(fmt::format("{}: not a surrogate file (expected a JSON object with \"format\": \"{}\")", source, kSurrogateFormat));
   if (j["format"].get<std::string>() != kSurrogateFormat)
@@ -264,11 +256,9 @@ Surrogate surrogate_from_json(std::string_view text, const std::string& source) 
                                  kSurrogateFormatVersion));
   if (v != kSurrogateFormatVersion)
     throw InputError(fmt::format("{}: unsupported format version {} (this solspace reads version {})", source, v, kSurrogateFormatVersion));
+}
 
-  const std::string kind_name = rd.string(j, "kind", "file");
-  const auto kind = parse_surrogate_kind(kind_name);
-  if (!kind) rd.fail("kind", fmt::format("unknown kind '{}' (expected mlp or gp)", kind_name));
-
+std::vector<SurrogateInput> read_inputs(const Reader& rd, const Json& j) {
   std::vector<SurrogateInput> inputs;
   const Json& ins = rd.array(j, "inputs", "file");
   for (std::size_t i = 0; i < ins.size(); ++i) {
@@ -276,21 +266,29 @@ Surrogate surrogate_from_json(std::string_view text, const std::string& source) 
     inputs.push_back({rd.string(ins[i], "name", p), rd.number(ins[i], "lower", p), rd.number(ins[i], "upper", p),
                       rd.number(ins[i], "data_min", p), rd.number(ins[i], "data_max", p)});
   }
-  const auto d = static_cast<Eigen::Index>(inputs.size());
+  return inputs;
+}
+
+std::vector<SurrogateOutput> read_outputs(const Reader& rd, const Json& j, SurrogateKind kind, Eigen::Index inputs) {
   std::vector<SurrogateOutput> outputs;
   const Json& outs = rd.array(j, "outputs", "file");
+  const std::string key(to_string(kind));
   for (std::size_t i = 0; i < outs.size(); ++i) {
     const std::string p = fmt::format("outputs[{}]", i);
     SurrogateOutput o;
     o.name = rd.string(outs[i], "name", p);
     o.mean = rd.number(outs[i], "mean", p);
     o.sd = rd.number(outs[i], "sd", p);
-    const char* key = *kind == SurrogateKind::mlp ? "mlp" : "gp";
-    const Json& model = rd.field(outs[i], key, p);
-    if (*kind == SurrogateKind::mlp) o.regressor = read_mlp(rd, model, p + ".mlp", d);
-    else o.regressor = read_gp(rd, model, p + ".gp", d);
+    const Json& model = rd.field(outs[i], key.c_str(), p);
+    if (kind == SurrogateKind::mlp) o.regressor = read_mlp(rd, model, p + "." + key, inputs);
+    else o.regressor = read_gp(rd, model, p + "." + key, inputs);
     outputs.push_back(std::move(o));
   }
+  return outputs;
+}
+
+// Requirements on the outputs, by name.
+std::vector<Requirement> read_requirements(const Reader& rd, const Json& j, const std::vector<SurrogateOutput>& outputs) {
   std::vector<Requirement> reqs;
   const Json& rs = rd.array(j, "requirements", "file");
   for (std::size_t i = 0; i < rs.size(); ++i) {
@@ -313,54 +311,81 @@ Surrogate surrogate_from_json(std::string_view text, const std::string& source) 
     if (!found) rd.fail(p + ".qoi", fmt::format("'{}' is not an output of the surrogate", r.qoi));
     reqs.push_back(std::move(r));
   }
-  SurrogateProvenance prov;
-  if (j.contains("provenance") && j["provenance"].is_object()) {
-    const Json& pj = j["provenance"];
-    const std::string p = "provenance";
-    prov.source = rd.string(pj, "source", p);
-    prov.rows = rd.count(pj, "rows", p);
-    prov.skipped = rd.count(pj, "skipped", p);
-    prov.seed = rd.count(pj, "seed", p);
-    prov.options = rd.string(pj, "options", p);
-    prov.training_seconds = rd.number_or_nan(rd.field(pj, "training_seconds", p), p + ".training_seconds");
-    prov.folds = rd.count(pj, "folds", p);
-    const Json& cvj = rd.field(pj, "cross_validation", p);
-    if (!cvj.is_null()) {
-      AccuracyReport cv;
-      const std::string cp = p + ".cross_validation";
-      cv.rows = rd.count(cvj, "rows", cp);
-      const Json& q = rd.field(cvj, "qoi", cp);
-      if (!q.is_object()) rd.fail(cp + ".qoi", "expected an object");
-      for (const auto& [name, m] : q.items()) {
-        const std::string qp = cp + ".qoi." + name;
-        QoiAccuracy a;
-        a.name = name;
-        a.rows = cv.rows;
-        a.rmse = rd.number_or_nan(rd.field(m, "rmse", qp), qp + ".rmse");
-        a.r2 = rd.number_or_nan(rd.field(m, "r2", qp), qp + ".r2");
-        a.max_error = rd.number_or_nan(rd.field(m, "max_error", qp), qp + ".max_error");
-        cv.qois.push_back(std::move(a));
-      }
-      const Json& mj = rd.field(cvj, "misclassification", cp);
-      if (!mj.is_null()) {
-        const std::string mp = cp + ".misclassification";
-        Misclassification mc;
-        mc.rows = cv.rows;
-        mc.rate = rd.number_or_nan(rd.field(mj, "rate", mp), mp + ".rate");
-        mc.wrong = rd.count(mj, "wrong", mp);
-        mc.false_good = rd.count(mj, "false_good", mp);
-        mc.false_bad = rd.count(mj, "false_bad", mp);
-        const Json& per = rd.field(mj, "by_requirement", mp);
-        if (!per.is_object()) rd.fail(mp + ".by_requirement", "expected an object");
-        for (const auto& [id, rate] : per.items()) {
-          mc.requirement_ids.push_back(id);
-          mc.requirement_rates.push_back(rd.number_or_nan(rate, mp + ".by_requirement." + id));
-        }
-        cv.misclassification = std::move(mc);
-      }
-      prov.cross_validation = std::move(cv);
-    }
+  return reqs;
+}
+
+Misclassification read_misclassification(const Reader& rd, const Json& mj, const std::string& mp, std::size_t rows) {
+  Misclassification mc;
+  mc.rows = rows;
+  mc.rate = rd.number_or_nan(rd.field(mj, "rate", mp), mp + ".rate");
+  mc.wrong = rd.count(mj, "wrong", mp);
+  mc.false_good = rd.count(mj, "false_good", mp);
+  mc.false_bad = rd.count(mj, "false_bad", mp);
+  const Json& per = rd.field(mj, "by_requirement", mp);
+  if (!per.is_object()) rd.fail(mp + ".by_requirement", "expected an object");
+  for (const auto& [id, rate] : per.items()) {
+    mc.requirement_ids.push_back(id);
+    mc.requirement_rates.push_back(rd.number_or_nan(rate, mp + ".by_requirement." + id));
   }
+  return mc;
+}
+
+AccuracyReport read_accuracy(const Reader& rd, const Json& cvj, const std::string& cp) {
+  AccuracyReport cv;
+  cv.rows = rd.count(cvj, "rows", cp);
+  const Json& q = rd.field(cvj, "qoi", cp);
+  if (!q.is_object()) rd.fail(cp + ".qoi", "expected an object");
+  for (const auto& [name, m] : q.items()) {
+    const std::string qp = cp + ".qoi." + name;
+    QoiAccuracy a;
+    a.name = name;
+    a.rows = cv.rows;
+    a.rmse = rd.number_or_nan(rd.field(m, "rmse", qp), qp + ".rmse");
+    a.r2 = rd.number_or_nan(rd.field(m, "r2", qp), qp + ".r2");
+    a.max_error = rd.number_or_nan(rd.field(m, "max_error", qp), qp + ".max_error");
+    cv.qois.push_back(std::move(a));
+  }
+  const Json& mj = rd.field(cvj, "misclassification", cp);
+  if (!mj.is_null()) cv.misclassification = read_misclassification(rd, mj, cp + ".misclassification", cv.rows);
+  return cv;
+}
+
+// Where the surrogate came from; empty when the file has none.
+SurrogateProvenance read_provenance(const Reader& rd, const Json& j) {
+  SurrogateProvenance prov;
+  if (!j.contains("provenance") || !j["provenance"].is_object()) return prov;
+  const Json& pj = j["provenance"];
+  const std::string p = "provenance";
+  prov.source = rd.string(pj, "source", p);
+  prov.rows = rd.count(pj, "rows", p);
+  prov.skipped = rd.count(pj, "skipped", p);
+  prov.seed = rd.count(pj, "seed", p);
+  prov.options = rd.string(pj, "options", p);
+  prov.training_seconds = rd.number_or_nan(rd.field(pj, "training_seconds", p), p + ".training_seconds");
+  prov.folds = rd.count(pj, "folds", p);
+  const Json& cvj = rd.field(pj, "cross_validation", p);
+  if (!cvj.is_null()) prov.cross_validation = read_accuracy(rd, cvj, p + ".cross_validation");
+  return prov;
+}
+
+}  // namespace
+
+Surrogate surrogate_from_json(std::string_view text, const std::string& source) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(fmt::format("{}: not a valid surrogate file (corrupt JSON: {})", source, e.what()));
+  }
+  const Reader rd(source);
+  check_format(rd, j, source);
+  const std::string kind_name = rd.string(j, "kind", "file");
+  const auto kind = parse_surrogate_kind(kind_name);
+  if (!kind) rd.fail("kind", fmt::format("unknown kind '{}' (expected mlp or gp)", kind_name));
+  std::vector<SurrogateInput> inputs = read_inputs(rd, j);
+  std::vector<SurrogateOutput> outputs = read_outputs(rd, j, *kind, static_cast<Eigen::Index>(inputs.size()));
+  std::vector<Requirement> reqs = read_requirements(rd, j, outputs);
+  SurrogateProvenance prov = read_provenance(rd, j);
   try {
     return Surrogate(*kind, std::move(inputs), std::move(outputs), std::move(reqs), std::move(prov));
   } catch (const std::invalid_argument& e) {

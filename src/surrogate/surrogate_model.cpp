@@ -22,7 +22,7 @@ bool SurrogateModelOptions::IsValid(std::string* why) const {
 
 SurrogateModel::SurrogateModel(std::shared_ptr<const Surrogate> surrogate, const std::vector<std::string>& variable_names,
                                const std::vector<Requirement>& requirements, SurrogateModelOptions options, std::string label)
-    : surrogate_(std::move(surrogate)), options_(options), label_(std::move(label)) {
+    : surrogate_(std::move(surrogate)), variable_names_(variable_names), options_(options), label_(std::move(label)) {
   std::string why;
   if (!options_.IsValid(&why)) throw InputError(label_ + ": " + why);
   if (options_.conservative && !surrogate_->predicts_sd())
@@ -147,7 +147,7 @@ Model make_surrogate_model(const ModelContext& ctx) {
   SurrogateModel model(surrogate, variable_names(ctx.problem), ctx.problem.requirements, options, label);
   if (!extrapolate)
     if (const auto why = extrapolation(*surrogate, ctx.problem); !why.empty()) rd.fail("file", why);
-  return model;
+  return Model(std::move(model));
 }
 
 Model surrogate_model_for(const Problem& problem, const std::filesystem::path& file, SurrogateModelOptions options,
@@ -156,7 +156,7 @@ Model surrogate_model_for(const Problem& problem, const std::filesystem::path& f
   SurrogateModel model(surrogate, variable_names(problem), problem.requirements, options, file.string());
   if (!extrapolate)
     if (const auto why = extrapolation(*surrogate, problem); !why.empty()) throw InputError(file.string() + ": " + why);
-  return bind_surrogate_model(model, problem);
+  return bind_surrogate_model(Model(std::move(model)), problem);
 }
 
 Model bind_surrogate_model(Model model, const Problem& problem) {
@@ -166,7 +166,7 @@ Model bind_surrogate_model(Model model, const Problem& problem) {
   if (bound.options().conservative && bound.bound_requirements() == 0)
     throw InputError(fmt::format("{}: conservative mode needs requirements on the surrogate's QoIs; the problem has none",
                                  bound.label()));
-  return bound;
+  return Model(std::move(bound));
 }
 
 ModelType surrogate_model_type() {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/error.hpp"
 
 namespace solspace::vibration {
@@ -52,14 +53,11 @@ double rms(std::span<const double> samples) {
   return std::sqrt(sum / static_cast<double>(samples.size()));
 }
 
-const char* axis_name(Axis axis) {
-  switch (axis) {
-    case Axis::x: return "x";
-    case Axis::y: return "y";
-    case Axis::z: return "z";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<Axis> kAxes[] = {{Axis::x, "x"}, {Axis::y, "y"}, {Axis::z, "z"}};
+}  // namespace
+
+const char* axis_name(Axis axis) { return name_of(kAxes, axis).data(); }  // the names are literals: 0-terminated
 
 bool HavOptions::IsValid(std::string* why) const {
   auto fail = [why](std::string message) {

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/error.hpp"
 
 namespace solspace::vibration {
@@ -243,13 +244,12 @@ std::complex<double> Biquad::response(double f, double fs) const {
   return (b0 + z1 * (b1 + z1 * b2)) / (1.0 + z1 * (a1 + z1 * a2));
 }
 
-const char* wh_design_name(WhDesign d) {
-  switch (d) {
-    case WhDesign::matched_magnitude: return "matched_magnitude";
-    case WhDesign::bilinear: return "bilinear";
-  }
-  return "unknown";
-}
+namespace {
+constexpr EnumName<WhDesign> kDesigns[] = {{WhDesign::matched_magnitude, "matched_magnitude"}, {WhDesign::bilinear, "bilinear"}};
+}  // namespace
+
+// The names are literals, so 0-terminated.
+const char* wh_design_name(WhDesign d) { return name_of(kDesigns, d).data(); }
 
 WhFilter::WhFilter(double fs, WhDesign method) : sample_rate_hz_(fs), design_(method) {
   if (!std::isfinite(fs) || fs < kWhMinimumDesignRateHz)

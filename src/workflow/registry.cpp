@@ -1,6 +1,6 @@
 // Every workflow step kind, in the order `solspace run --help` lists them.
 // A new step kind is one file with its check and run functions, and one line here.
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
 

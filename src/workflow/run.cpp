@@ -12,7 +12,7 @@
 #include "solspace/core/toml_reader.hpp"
 #include "solspace/report/report.hpp"
 #include "solspace/sampling/sampling.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 #ifndef SOLSPACE_VERSION
 #define SOLSPACE_VERSION "0.1.0"
@@ -148,6 +148,24 @@ Json read_manifest(const fs::path& outdir) {
   }
 }
 
+// The record of step i in the earlier run's manifest when it can be reused:
+// the same name, finished, the same inputs (`chain` hashes them with every
+// step before), and its files unchanged. Logs why a step with the same inputs
+// is not reused.
+const Json* reusable_step(const Json& previous, std::size_t i, const StepSpec& s, std::uint64_t chain,
+                          const fs::path& dir, const std::function<void(const std::string&)>& log, std::size_t steps) {
+  if (!previous.is_object() || !previous.contains("steps") || i >= previous["steps"].size()) return nullptr;
+  const Json& old = previous["steps"][i];
+  const std::string status = old.value("status", "");
+  const bool same = old.value("name", "") == s.name && (status == "done" || status == "reused") &&
+                    old.value("hash", "") == hex(chain);
+  if (!same) return nullptr;
+  const std::string changed = changed_files(dir, old);
+  if (changed.empty()) return &old;
+  log(fmt::format("[{}/{}] {}: not reused: {}", i + 1, steps, s.name, changed));
+  return nullptr;
+}
+
 }  // namespace
 
 RunSummary run_workflow(const LoadedProblem& loaded, const RunOptions& options) {
@@ -192,24 +210,15 @@ RunSummary run_workflow(const LoadedProblem& loaded, const RunOptions& options) 
     const fs::path dir = outdir / folder;
 
     // Reuse a finished step of an earlier run with identical inputs.
-    if (reuse_chain && previous.is_object() && previous.contains("steps") && i < previous["steps"].size()) {
-      const Json& old = previous["steps"][i];
-      const std::string status = old.value("status", "");
-      const bool same = old.value("name", "") == s.name && (status == "done" || status == "reused") &&
-                        old.value("hash", "") == hex(chain);
-      const std::string changed = same ? changed_files(dir, old) : "";
-      if (same && !changed.empty())
-        log(fmt::format("[{}/{}] {}: not reused: {}", i + 1, spec.steps.size(), s.name, changed));
-      if (same && changed.empty()) {
-        Json rec = old;
-        rec["status"] = "reused";
-        manifest["steps"].push_back(rec);
-        save_manifest();
-        finished.push_back({s.name, s.kind, dir, old.value("summary", Json::object())});
-        summary.steps.push_back({s.name, s.kind, "reused", 0.0, 0, ""});
-        log(fmt::format("[{}/{}] {}: reused from the earlier run", i + 1, spec.steps.size(), s.name));
-        continue;
-      }
+    if (const Json* old = reuse_chain ? reusable_step(previous, i, s, chain, dir, log, spec.steps.size()) : nullptr) {
+      Json rec = *old;
+      rec["status"] = "reused";
+      manifest["steps"].push_back(rec);
+      save_manifest();
+      finished.push_back({s.name, s.kind, dir, old->value("summary", Json::object())});
+      summary.steps.push_back({s.name, s.kind, "reused", 0.0, 0, ""});
+      log(fmt::format("[{}/{}] {}: reused from the earlier run", i + 1, spec.steps.size(), s.name));
+      continue;
     }
     reuse_chain = false;
 

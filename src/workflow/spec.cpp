@@ -6,7 +6,7 @@
 #include "solspace/core/error.hpp"
 #include "solspace/core/toml_reader.hpp"
 #include "solspace/report/report.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
 

@@ -9,7 +9,7 @@
 #include "solspace/core/files.hpp"
 #include "solspace/core/samples.hpp"
 #include "solspace/sampling/sampling.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
 
@@ -109,16 +109,22 @@ Json evaluate_named(StepContext& ctx, const std::vector<std::string>& names, con
   return list;
 }
 
-StepResult run_evaluate(StepContext& ctx) {
-  std::vector<std::string> names = ctx.settings.string_list("designs");
-  if (names.empty())
-    for (const auto& d : ctx.problem.designs) names.push_back(d.name);
+// The named designs evaluated into `stem`.csv/.json, each summarised by its
+// name, class and status.
+StepResult evaluate_designs_step(StepContext& ctx, const std::vector<std::string>& names, const std::string& stem) {
   StepResult result;
-  const Json list = evaluate_named(ctx, names, "designs", result);
+  const Json list = evaluate_named(ctx, names, stem, result);
   Json brief = Json::array();
   for (const auto& d : list) brief.push_back({{"name", d["name"]}, {"good", d["good"]}, {"status", d["status"]}});
   result.summary["designs"] = brief;
   return result;
+}
+
+StepResult run_evaluate(StepContext& ctx) {
+  std::vector<std::string> names = ctx.settings.string_list("designs");
+  if (names.empty())
+    for (const auto& d : ctx.problem.designs) names.push_back(d.name);
+  return evaluate_designs_step(ctx, names, "designs");
 }
 
 StepResult run_sample(StepContext& ctx) {
@@ -208,12 +214,7 @@ StepResult run_sweep(StepContext& ctx) {
 StepResult run_validate(StepContext& ctx) {
   std::vector<std::string> names = ctx.settings.string_list("designs");
   if (names.empty()) names = {"reference"};
-  StepResult result;
-  const Json list = evaluate_named(ctx, names, "validation", result);
-  Json brief = Json::array();
-  for (const auto& d : list) brief.push_back({{"name", d["name"]}, {"good", d["good"]}, {"status", d["status"]}});
-  result.summary["designs"] = brief;
-  return result;
+  return evaluate_designs_step(ctx, names, "validation");
 }
 
 void check_designs(const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {

@@ -22,7 +22,7 @@
 #include "solspace/core/files.hpp"
 #include "solspace/sampling/sampling.hpp"
 #include "solspace/surrogate/surrogate_model.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
 namespace {
@@ -193,7 +193,7 @@ StepResult run_box(StepContext& ctx) {
   // On a surrogate the box is computed on its predictions; a verify step
   // afterwards checks it on the true model (the step's evaluator).
   const bool on_surrogate = ctx.settings.string_or("on", "model") == "surrogate";
-  std::unique_ptr<Evaluator> surrogate_evaluator;  // (optional<Evaluator> trips Model's constructor concept)
+  std::optional<Evaluator> surrogate_evaluator;
   std::optional<Problem> surrogate_problem;
   std::string on = "model";
   if (on_surrogate) {
@@ -206,7 +206,7 @@ StepResult run_box(StepContext& ctx) {
     m = bind_surrogate_model(std::move(m), *surrogate_problem);
     EvaluatorOptions eo;
     eo.threads = ctx.evaluator.threads();
-    surrogate_evaluator = std::make_unique<Evaluator>(std::move(m), eo);
+    surrogate_evaluator.emplace(std::move(m), eo);
     on = fmt::format("surrogate '{}'{}", s.name, so.conservative ? fmt::format(" (conservative, kappa {:g})", so.kappa) : "");
   }
   const Problem& p = surrogate_problem ? *surrogate_problem : ctx.problem;

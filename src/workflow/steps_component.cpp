@@ -12,7 +12,7 @@
 #include "solspace/core/error.hpp"
 #include "solspace/core/files.hpp"
 #include "solspace/core/samples.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
 namespace fs = std::filesystem;

@@ -8,11 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "solspace/core/csv.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/files.hpp"
 #include "solspace/surrogate/surrogate_file.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
 namespace {
@@ -102,19 +101,7 @@ StepResult run_surrogate(StepContext& ctx) {
     cvo.folds = folds;
     cvo.seed = ctx.seed;
     cv = cross_validate(data, options, cvo);
-    std::vector<std::string> header{"line", "fold"};
-    for (const auto& q : data.output_names) {
-      header.push_back(q);
-      header.push_back(q + "_predicted");
-    }
-    CsvWriter w(header);
-    for (std::size_t i = 0; i < data.rows(); ++i) {
-      const auto r = static_cast<Eigen::Index>(i);
-      w.field(static_cast<long long>(data.lines[i])).field(static_cast<long long>(cv->fold[i]));
-      for (Eigen::Index j = 0; j < data.outputs.cols(); ++j) w.field(data.outputs(r, j)).field(cv->predicted(r, j));
-      w.end_row();
-    }
-    write_file_atomically(ctx.path("cv.csv"), w.str());
+    write_file_atomically(ctx.path("cv.csv"), cross_validation_csv(data, *cv));
     result.files.push_back("cv.csv");
   }
   Surrogate s = train_surrogate(data, options);

@@ -7,7 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "solspace/fem/element.hpp"
+#include "element.hpp"
 #include "solspace/fem/error.hpp"
 #include "solspace/fem/material.hpp"
 #include "solspace/fem/mesh.hpp"

@@ -2,9 +2,15 @@
 
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
+#include <fmt/format.h>
+
+#include "solspace/core/error.hpp"
+#include "solspace/core/interrupt.hpp"
 #include "solspace/models/evaluator.hpp"
 #include "solspace/sampling/sampling.hpp"
 
@@ -14,6 +20,12 @@ namespace {
 // A model whose result depends only on the design, and which throws for
 // designs with x0 < 0 and returns NaN for x0 > 0.9.
 struct Picky {
+  std::size_t dims = 3;
+  std::vector<std::string> input_names() const {
+    std::vector<std::string> v;
+    for (std::size_t i = 0; i < dims; ++i) v.push_back(fmt::format("x{}", i));
+    return v;
+  }
   std::vector<std::string> output_names() const { return {"sum", "prod"}; }
   void evaluate(const Matrix& x, EvaluationBatch& out) const {
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
@@ -34,6 +46,7 @@ struct SingleUser {
   std::unique_ptr<std::atomic<bool>> busy = std::make_unique<std::atomic<bool>>(false);
   SingleUser() = default;
   SingleUser(const SingleUser& o) : overlaps(o.overlaps), calls(o.calls), busy(std::make_unique<std::atomic<bool>>(false)) {}
+  std::vector<std::string> input_names() const { return {"x"}; }
   std::vector<std::string> output_names() const { return {"y"}; }
   void evaluate(const Matrix& x, EvaluationBatch& out) const {
     if (busy->exchange(true)) ++*overlaps;
@@ -72,7 +85,7 @@ TEST(Evaluator, AThrowingDesignFailsAloneAndNaNIsAFailure) {
   x(8, 0) = 0.95;  // NaN
   EvaluatorOptions o;
   o.threads = 2;
-  const auto r = Evaluator(Model(Picky{}), o).evaluate(x);
+  const auto r = Evaluator(Model(Picky{2}), o).evaluate(x);
   for (int i = 0; i < 10; ++i) {
     if (i == 3) {
       EXPECT_FALSE(r.ok(3));
@@ -111,8 +124,81 @@ TEST(Evaluator, ProgressReachesTheTotal) {
     last = p.done;
     total = p.total;
   };
-  Evaluator ev(Model(Picky{}), o);
+  Evaluator ev(Model(Picky{2}), o);
   ev.evaluate(Matrix::Constant(500, 2, 0.5));
   EXPECT_EQ(last, 500U);
   EXPECT_EQ(total, 500U);
+}
+
+TEST(Evaluator, ABatchWithTheWrongColumnCountIsAnInputErrorNamingTheCounts) {
+  Evaluator ev(Model(Picky{3}));
+  try {
+    ev.evaluate(Matrix::Zero(4, 2));
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("model"), std::string::npos) << m;
+    EXPECT_NE(m.find("2 columns"), std::string::npos) << m;
+    EXPECT_NE(m.find("3 inputs (x0, x1, x2)"), std::string::npos) << m;
+  }
+  EXPECT_THROW(Model(Picky{3}).evaluate(Matrix::Zero(1, 4)), InputError);
+  EXPECT_EQ(ev.evaluate(Matrix::Zero(0, 2)).size(), 0U);  // no rows: nothing to check
+  EXPECT_EQ(ev.evaluations(), 0U);
+}
+
+TEST(Evaluator, AnAbortStopsTheEvaluationAndIsRethrown) {
+  struct Aborting {
+    std::vector<std::string> input_names() const { return {"x"}; }
+    std::vector<std::string> output_names() const { return {"y"}; }
+    void evaluate(const Matrix& x, EvaluationBatch&) const {
+      throw EvaluationAborted("simulator missing at row " + std::to_string(static_cast<int>(x(0, 0))));
+    }
+    ThreadSafety thread_safety() const { return ThreadSafety::constant; }
+    std::size_t preferred_batch_size() const { return 1; }
+  };
+  Matrix x(40, 1);
+  for (int i = 0; i < 40; ++i) x(i, 0) = i;
+  for (unsigned threads : {1U, 4U}) {
+    EvaluatorOptions o;
+    o.threads = threads;
+    Evaluator ev(Model(Aborting{}), o);
+    try {
+      ev.evaluate(x);
+      FAIL() << "no EvaluationAborted";
+    } catch (const EvaluationAborted& e) {
+      EXPECT_EQ(std::string(e.what()), "simulator missing at row 0");  // the first design's, at any thread count
+    }
+    EXPECT_EQ(ev.evaluations(), 0U);
+  }
+}
+
+TEST(Evaluator, AnInterruptStopsTheEvaluationWithInterrupted) {
+  struct Slow {
+    std::vector<std::string> input_names() const { return {"x"}; }
+    std::vector<std::string> output_names() const { return {"y"}; }
+    void evaluate(const Matrix& x, EvaluationBatch& out) const {
+      if (x(0, 0) == 3.0) request_interrupt(SIGINT);
+      for (Eigen::Index i = 0; i < x.rows(); ++i) out.values(i, 0) = x(i, 0);
+    }
+    std::size_t preferred_batch_size() const { return 1; }
+  };
+  Matrix x(200, 1);
+  for (int i = 0; i < 200; ++i) x(i, 0) = i;
+  EvaluatorOptions o;
+  o.threads = 2;
+  Evaluator ev(Model(Slow{}), o);
+  EXPECT_THROW(ev.evaluate(x), Interrupted);
+  EXPECT_EQ(ev.evaluations(), 0U);
+  clear_interrupt();
+  const Matrix later = x.array() + 10.0;  // no design requests an interrupt
+  EXPECT_EQ(ev.evaluate(later).values(199, 0), 209.0);
+}
+
+TEST(Model, CopiesShareTheImplementationAndClonesDoNot) {
+  const Model a(Picky{});
+  const Model b = a;  // NOLINT(performance-unnecessary-copy-initialization): the copy is the point
+  EXPECT_TRUE(a.shares_state_with(b));
+  EXPECT_FALSE(a.clone().shares_state_with(a));
+  EXPECT_EQ(a.clone().input_names(), a.input_names());
+  EXPECT_FALSE((std::is_convertible_v<Picky, Model>));  // wrapping is explicit
 }

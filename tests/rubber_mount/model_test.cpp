@@ -124,7 +124,7 @@ TEST(RubberMountModel, FailuresAreRecordedWithTheirReasons) {
 
   rubber_mount::RubberMountOptions strict;
   strict.solver.min_pivot_ratio = 0.5;  // rejects every factorisation
-  const Model m = rubber_mount::RubberMountModel(strict, {"h1"});
+  const Model m(rubber_mount::RubberMountModel(strict, {"h1"}));
   const auto failed = m.evaluate(x.bottomRows(1));
   ASSERT_FALSE(failed.ok(0));
   EXPECT_NE(failed.errors[0].find("singular or ill-conditioned"), std::string::npos) << failed.errors[0];

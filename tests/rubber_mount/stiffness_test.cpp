@@ -20,7 +20,7 @@ double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 // Paper Table 8, measured: 0.76 kN/mm, 1.10 kN/mm, 5.12 N m/deg.
 TEST(MountStiffness, ReferenceReproducesTheMeasurementWithinFivePercent) {
   const auto s = compute_stiffness(MountGeometry::reference());
-  std::printf("reference: %s\n", s.Brief().c_str());
+  std::printf("reference: %s\n", s.BriefReport().c_str());
   EXPECT_LT(rel(s.c_x, 0.76), 0.05);
   EXPECT_LT(rel(s.c_z, 1.10), 0.05);
   EXPECT_LT(rel(s.c_ry, 5.12), 0.05);
@@ -80,7 +80,7 @@ TEST(MountStiffness, MeshRefinementConvergesBelowOnePercent) {
     const auto s = compute_stiffness(g, paper_rubber(), o);
     const double change = std::max({rel(s.c_x, previous.c_x), rel(s.c_z, previous.c_z), rel(s.c_ry, previous.c_ry)});
     small_changes = change < 0.01 ? small_changes + 1 : 0;
-    std::printf("size %.2f mm: %s, largest change %.2f %%\n", o.size, s.Brief().c_str(), 100 * change);
+    std::printf("size %.2f mm: %s, largest change %.2f %%\n", o.size, s.BriefReport().c_str(), 100 * change);
     previous = s;
     ++steps;
   }
@@ -104,8 +104,8 @@ TEST(MountStiffness, LinearTetrahedraAreTooStiff) {
   const auto same_mesh = compute_stiffness(g, paper_rubber(), linear);
   linear.size /= 2.5;  // about the quadratic mesh's node count
   const auto same_nodes = compute_stiffness(g, paper_rubber(), linear);
-  std::printf("tet10            %s\ntet4, same mesh  %s\ntet4, same nodes %s\n", quadratic.Brief().c_str(),
-              same_mesh.Brief().c_str(), same_nodes.Brief().c_str());
+  std::printf("tet10            %s\ntet4, same mesh  %s\ntet4, same nodes %s\n", quadratic.BriefReport().c_str(),
+              same_mesh.BriefReport().c_str(), same_nodes.BriefReport().c_str());
   EXPECT_GE(same_nodes.nodes, quadratic.nodes);
   EXPECT_GT(same_mesh.c_z, 1.08 * quadratic.c_z);
   EXPECT_GT(same_nodes.c_z, 1.02 * quadratic.c_z);

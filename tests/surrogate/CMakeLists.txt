@@ -1,7 +1,7 @@
 solspace_test(surrogate_tests
-  SOURCES test_training_data.cpp test_gp.cpp test_mlp.cpp test_accuracy.cpp test_surrogate_file.cpp test_surrogate_model.cpp
+  SOURCES training_data_test.cpp gp_test.cpp mlp_test.cpp accuracy_test.cpp surrogate_file_test.cpp surrogate_model_test.cpp
   DEPS solspace::surrogate solspace_test_support)
 # Through the solspace binary: train, check, and a problem file with type = "surrogate".
 solspace_test(surrogate_cli_tests
-  SOURCES test_surrogate_cli.cpp
+  SOURCES surrogate_cli_test.cpp
   DEPS solspace::core solspace_test_support nlohmann_json::nlohmann_json)

@@ -6,11 +6,23 @@
 
 #include <gtest/gtest.h>
 
+#include "solspace/core/error.hpp"
 #include "solspace/core/problem.hpp"
 #include "solspace/surrogate/training_data.hpp"
 #include "temp_dir.hpp"
 
 namespace solspace::test {
+
+// The message of the InputError thrown by `fn`, or "" when none is thrown.
+template <typename Fn>
+std::string input_error(Fn&& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // A smooth function on the unit square (range about [-1, 1.5]).
 inline double smooth2d(double x, double y) { return std::sin(3.0 * x) * std::cos(2.0 * y) + 0.5 * x * y; }

@@ -5,8 +5,10 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,6 +21,7 @@ namespace solspace::fem {
 //   (0,1), (1,2), (2,0), (3,0), (3,2), (3,1).
 enum class ElementType { tet4, tet10 };
 std::string to_string(ElementType type);
+std::optional<ElementType> element_type_from_string(std::string_view name);
 int nodes_per_element(ElementType type);
 
 struct Mesh {

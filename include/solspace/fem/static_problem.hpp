@@ -51,7 +51,7 @@ struct SolveSummary {
   double relative_residual = 0.0;
   double assembly_seconds = 0.0;
   double factorization_seconds = 0.0;
-  std::string Brief() const;
+  std::string BriefReport() const;
 };
 
 struct RigidBodyResult {

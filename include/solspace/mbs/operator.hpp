@@ -14,6 +14,9 @@
 // A biodynamic hand-arm model (a chain of masses, springs and dampers) is
 // built from bodies and bushings, with this element at its shoulder end.
 #include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "solspace/mbs/motion.hpp"
 #include "solspace/mbs/system.hpp"
@@ -22,6 +25,7 @@ namespace solspace::mbs {
 
 enum class AnchorMotion { hold, follow, path };
 std::string to_string(AnchorMotion m);
+std::optional<AnchorMotion> anchor_motion_from_string(std::string_view name);
 
 struct OperatorProperties {
   double stiffness_x = 0.0, damping_x = 0.0, stiffness_z = 0.0, damping_z = 0.0;  // N/m, N s/m

@@ -14,6 +14,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -59,6 +60,7 @@ struct BodySpec {
 
 enum class JointKind { free, translational, revolute, prismatic, fixed, slider_crank };
 std::string to_string(JointKind k);
+std::optional<JointKind> joint_kind_from_string(std::string_view name);
 int coordinate_count(JointKind k);
 // Coordinate names of a joint kind: "x", "z", "angle", "offset".
 std::vector<std::string> coordinate_names(JointKind k);
@@ -128,7 +130,8 @@ struct OperatorSpec {
 };
 
 enum class ForceKind { spring_damper, bushing, impact, point_force, operator_hand };
-std::string to_string(ForceKind k);
+std::string to_string(ForceKind k);  // operator_hand: "operator"
+std::optional<ForceKind> force_kind_from_string(std::string_view name);
 
 struct ForceSpec {
   std::string name;
@@ -147,7 +150,8 @@ struct CoordinateRef {
 };
 
 enum class CaseKind { static_equilibrium, periodic, transient };
-std::string to_string(CaseKind k);
+std::string to_string(CaseKind k);  // static_equilibrium: "static"
+std::optional<CaseKind> case_kind_from_string(std::string_view name);
 
 // A run that leaves these bounds fails with the reason.
 struct LimitSpec {
@@ -217,6 +221,8 @@ enum class Quantity {
   displacement, rotation                // static: of a marker (m), of a body (deg)
 };
 std::string to_string(Quantity q);
+std::optional<Quantity> quantity_from_string(std::string_view name);
+std::vector<std::string> quantity_names();
 
 struct OutputSpec {
   std::string name;

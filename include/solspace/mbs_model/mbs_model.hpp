@@ -35,6 +35,7 @@ class MbsModel {
   MbsModel(MbsModel&&) noexcept;
   ~MbsModel();
 
+  std::vector<std::string> input_names() const { return variables(); }
   std::vector<std::string> output_names() const;
   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
   // The expression parsers hold per-design values: one copy per thread.

@@ -54,6 +54,7 @@ std::string check_command_line(const std::string& command, const std::filesystem
 class CommandModel {
  public:
   explicit CommandModel(CommandSpec spec);
+  std::vector<std::string> input_names() const { return spec_->variables; }
   std::vector<std::string> output_names() const { return spec_->qois; }
   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
   // Each call works in its own folder: concurrent calls are safe.

@@ -38,6 +38,7 @@ class ExpressionModel {
   ExpressionModel(ExpressionModel&&) noexcept;
   ~ExpressionModel();
 
+  std::vector<std::string> input_names() const { return spec_->variables; }
   std::vector<std::string> output_names() const;
   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
   // muparser parsers hold pointers to their variables: each thread needs its own copy.

@@ -1,11 +1,13 @@
 #pragma once
 // Model: the type-erased system model (in the manner of pagmo2's `problem`).
-// It maps a batch of designs (rows, in the problem's variable order) to QoI
-// values, or to a failure with its reason, per design.
+// It maps a batch of designs (rows, one column per input, in the problem's
+// variable order) to QoI values, or to a failure with its reason, per design.
 //
 // Any type T with these members can be wrapped in a Model:
+//   std::vector<std::string> input_names() const;      // the design variables it takes, in column order
 //   std::vector<std::string> output_names() const;     // the QoIs it computes
 //   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
+//        // `designs` has one column per input (the Evaluator checks);
 //        // `out` is already sized designs.rows() x output_names().size(), all ok
 //        // with NaN values; write values, or call out.fail(i, reason).
 // and optionally
@@ -79,18 +81,26 @@ concept HasBatchSize = requires(const T& t) { { t.preferred_batch_size() } -> st
 
 template <typename T>
 concept ModelImplementation = std::copy_constructible<T> && requires(const T& t, const Matrix& x, EvaluationBatch& out) {
+  { t.input_names() } -> std::convertible_to<std::vector<std::string>>;
   { t.output_names() } -> std::convertible_to<std::vector<std::string>>;
   t.evaluate(x, out);
 };
 
+// A Model is a handle to one shared implementation, as std::shared_ptr is:
+// copies are cheap and share that implementation (shares_state_with() tells),
+// and clone() makes an independent one. The interface is const, so sharing
+// is safe except for concurrent evaluate() calls on a ThreadSafety::basic
+// model: give each thread a clone() (the Evaluator does).
 class Model {
  public:
   Model() = default;
   template <ModelImplementation T>
     requires(!std::is_same_v<std::remove_cvref_t<T>, Model>)
-  Model(T impl) : impl_(std::make_shared<Holder<T>>(std::move(impl))) {}  // NOLINT: implicit on purpose
+  explicit Model(T impl) : impl_(std::make_shared<Holder<T>>(std::move(impl))) {}
 
   bool empty() const { return !impl_; }
+  std::vector<std::string> input_names() const { return impl_->input_names(); }
+  std::size_t inputs() const { return impl_->input_names().size(); }
   std::vector<std::string> output_names() const { return impl_->output_names(); }
   std::size_t outputs() const { return impl_->output_names().size(); }
   ThreadSafety thread_safety() const { return impl_->thread_safety(); }
@@ -100,12 +110,18 @@ class Model {
   // Throws std::logic_error when the model does not simulate over time.
   TimeSeries time_series(std::span<const double> design) const { return impl_->time_series(design); }
 
-  // Evaluates a batch on the calling thread. Use Evaluator for parallel work.
+  // Throws InputError, naming the model and both counts, unless `designs`
+  // has one column per input (or no rows).
+  void check_inputs(const Matrix& designs) const;
+  // Evaluates a batch on the calling thread (check_inputs() first). Use
+  // Evaluator for parallel work.
   EvaluationBatch evaluate(const Matrix& designs) const;
   void evaluate(const Matrix& designs, EvaluationBatch& out) const { impl_->evaluate(designs, out); }
 
   // A deep copy (a new instance of the implementation), for per-thread use.
   Model clone() const { Model m; m.impl_ = impl_->clone(); return m; }
+  // True when both handles use one implementation (copies of each other).
+  bool shares_state_with(const Model& other) const { return impl_ == other.impl_; }
 
   // Access to the wrapped implementation; nullptr when T is not the type held.
   template <typename T>
@@ -117,6 +133,7 @@ class Model {
  private:
   struct Concept {
     virtual ~Concept() = default;
+    virtual std::vector<std::string> input_names() const = 0;
     virtual std::vector<std::string> output_names() const = 0;
     virtual void evaluate(const Matrix& designs, EvaluationBatch& out) const = 0;
     virtual ThreadSafety thread_safety() const = 0;
@@ -129,6 +146,7 @@ class Model {
   template <typename T>
   struct Holder final : Concept {
     explicit Holder(T v) : value(std::move(v)) {}
+    std::vector<std::string> input_names() const override { return value.input_names(); }
     std::vector<std::string> output_names() const override { return value.output_names(); }
     void evaluate(const Matrix& designs, EvaluationBatch& out) const override { value.evaluate(designs, out); }
     ThreadSafety thread_safety() const override {
@@ -151,7 +169,7 @@ class Model {
     std::shared_ptr<Concept> clone() const override { return std::make_shared<Holder<T>>(value); }
     T value;
   };
-  // Shared: copies of a Model share one implementation. clone() makes a new one.
+  // Shared by copies (see the class comment); clone() makes a new one.
   std::shared_ptr<Concept> impl_;
 };
 

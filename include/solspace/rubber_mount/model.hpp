@@ -53,6 +53,7 @@ class RubberMountModel {
   // variable and listing the parameters.
   RubberMountModel(RubberMountOptions options, const std::vector<std::string>& variables);
 
+  std::vector<std::string> input_names() const { return parameters_; }
   std::vector<std::string> output_names() const { return {"c_x", "c_z", "c_ry"}; }
   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
   ThreadSafety thread_safety() const { return ThreadSafety::constant; }

@@ -31,7 +31,7 @@ struct MountStiffness {
   fem::SolveSummary solve;
   double mesh_seconds = 0.0;   // gmsh, including waiting for its lock
   double solve_seconds = 0.0;  // assembly, factorisation, load cases
-  std::string Brief() const;
+  std::string BriefReport() const;
 };
 
 // Throws fem::MeshError or fem::SingularSystemError (RuntimeError) when the

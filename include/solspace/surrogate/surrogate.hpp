@@ -126,4 +126,9 @@ struct CrossValidationReport {
 CrossValidationReport cross_validate(const TrainingData& data, const SurrogateOptions& options,
                                      const CrossValidationOptions& cv);
 
+// The out-of-fold predictions as CSV, for a parity plot (predicted against
+// true): per row its line in the samples file and its fold, then per QoI
+// the true value and the prediction (`NAME`, `NAME_predicted`).
+std::string cross_validation_csv(const TrainingData& data, const CrossValidationReport& cv);
+
 }  // namespace solspace

@@ -45,6 +45,7 @@ class SurrogateModel {
   SurrogateModel(std::shared_ptr<const Surrogate> surrogate, const std::vector<std::string>& variable_names,
                  const std::vector<Requirement>& requirements, SurrogateModelOptions options, std::string label = "");
 
+  std::vector<std::string> input_names() const { return variable_names_; }
   std::vector<std::string> output_names() const { return surrogate_->output_names(); }
   void evaluate(const Matrix& designs, EvaluationBatch& out) const;
   ThreadSafety thread_safety() const { return ThreadSafety::constant; }
@@ -68,6 +69,7 @@ class SurrogateModel {
   void bind(const std::vector<Requirement>& requirements);
 
   std::shared_ptr<const Surrogate> surrogate_;
+  std::vector<std::string> variable_names_;  // the design columns
   std::vector<Eigen::Index> columns_;  // surrogate input i is design column columns_[i]
   std::vector<std::vector<Requirement>> requirements_;  // per output
   SurrogateModelOptions options_;

@@ -1,7 +1,8 @@
 #pragma once
-// The internal interface of a workflow step kind: it checks its settings when
-// the workflow is parsed (so `solspace check` catches mistakes before any
-// evaluation), and runs with a StepContext.
+// The interface of a workflow step kind, the extension point for new steps:
+// a kind checks its settings when the workflow is parsed (so `solspace check`
+// catches mistakes before any evaluation), and runs with a StepContext. A new
+// kind is a function returning its StepKind, listed in step_registry().
 #include <cstdint>
 #include <filesystem>
 #include <functional>

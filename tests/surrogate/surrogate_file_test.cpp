@@ -14,15 +14,7 @@
 namespace solspace {
 namespace {
 
-template <typename Fn>
-std::string input_error(Fn&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::input_error;
 
 Surrogate small_surrogate(SurrogateKind kind) {
   const auto data = test::two_variable_data(50, 41);

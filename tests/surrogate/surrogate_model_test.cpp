@@ -13,15 +13,7 @@
 namespace solspace {
 namespace {
 
-template <typename Fn>
-std::string input_error(Fn&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::input_error;
 
 TEST(ConservativeValue, ShiftsTowardsTheViolatingSide) {
   const auto upper = test::requirement("q", 0, std::nullopt, 10.0);

@@ -10,18 +10,8 @@
 namespace solspace {
 namespace {
 
+using test::input_error;
 using test::two_variable_problem;
-
-// The message of the InputError thrown by `fn`, or "" when none is thrown.
-template <typename Fn>
-std::string input_error(Fn&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(TrainingData, ReadsTheSamplesCsvAndSkipsFailedAndNanRows) {
   const std::string text =

@@ -1,6 +1,7 @@
 #pragma once
 // Element matrices of the tetrahedra. Degrees of freedom are node-major:
-// (u0x, u0y, u0z, u1x, ...). Exposed for tests (rigid-body modes, patch tests).
+// (u0x, u0y, u0z, u1x, ...). Private to fem; tests/fem checks them (rigid-body
+// modes, patch tests).
 #include <span>
 
 #include <Eigen/Core>
