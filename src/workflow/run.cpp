@@ -12,7 +12,7 @@
 #include "solspace/core/toml_reader.hpp"
 #include "solspace/report/report.hpp"
 #include "solspace/sampling/sampling.hpp"
-#include "step.hpp"
+#include "solspace/workflow/step.hpp"
 
 #ifndef SOLSPACE_VERSION
 #define SOLSPACE_VERSION "0.1.0"
