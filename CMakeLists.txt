@@ -37,6 +37,7 @@ foreach(dir ${solspace_module_dirs})
 endforeach()
 
 add_subdirectory(apps)
+add_subdirectory(examples/cpp)
 
 if(SOLSPACE_BUILD_TESTS)
   enable_testing()

@@ -4,47 +4,21 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/enum_names.hpp"
 #include "solspace/core/problem.hpp"
 
 namespace solspace {
 namespace {
 
-template <typename E>
-struct Named {
-  E value;
-  std::string_view name;
-};
-
-constexpr Named<BoxMode> kModes[] = {{BoxMode::certified, "certified"}, {BoxMode::probabilistic, "probabilistic"}};
-constexpr Named<TrimMethod> kTrims[] = {{TrimMethod::best, "best"},
+constexpr EnumName<BoxMode> kModes[] = {{BoxMode::certified, "certified"}, {BoxMode::probabilistic, "probabilistic"}};
+constexpr EnumName<TrimMethod> kTrims[] = {{TrimMethod::best, "best"},
                                         {TrimMethod::greedy, "greedy"},
                                         {TrimMethod::centre_first, "centre-first"},
                                         {TrimMethod::classic, "classic"}};
-constexpr Named<LocalOptimizer> kLocal[] = {{LocalOptimizer::bobyqa, "bobyqa"},
+constexpr EnumName<LocalOptimizer> kLocal[] = {{LocalOptimizer::bobyqa, "bobyqa"},
                                             {LocalOptimizer::cobyla, "cobyla"},
                                             {LocalOptimizer::nelder_mead, "nelder-mead"},
                                             {LocalOptimizer::sbplx, "sbplx"}};
-
-template <typename E, std::size_t N>
-std::string_view name_of(const Named<E> (&table)[N], E v) {
-  for (const auto& e : table)
-    if (e.value == v) return e.name;
-  return "?";
-}
-template <typename E, std::size_t N>
-std::optional<E> value_of(const Named<E> (&table)[N], std::string_view name) {
-  for (const auto& e : table)
-    if (e.name == name) return e.value;
-  return std::nullopt;
-}
-
-// "a, b or c"
-template <typename E, std::size_t N>
-std::string choices(const Named<E> (&table)[N]) {
-  std::string s;
-  for (std::size_t k = 0; k < N; ++k) s += fmt::format("{}{}", k == 0 ? "" : k + 1 == N ? " or " : ", ", table[k].name);
-  return s;
-}
 
 bool in_open_unit(double v) { return v > 0.0 && v < 1.0; }
 
@@ -125,11 +99,7 @@ std::optional<OptionError> validate_box(const BoxOptions& o, const Problem* p) {
 
 std::string_view to_string(BoxMode m) { return name_of(kModes, m); }
 std::optional<BoxMode> box_mode_from_string(std::string_view n) { return value_of(kModes, n); }
-std::vector<std::string> box_mode_names() {
-  std::vector<std::string> v;
-  for (const auto& e : kModes) v.emplace_back(e.name);
-  return v;
-}
+std::vector<std::string> box_mode_names() { return enum_names(kModes); }
 std::string_view to_string(TrimMethod m) { return name_of(kTrims, m); }
 std::optional<TrimMethod> trim_method_from_string(std::string_view n) { return value_of(kTrims, n); }
 std::string_view to_string(LocalOptimizer m) { return name_of(kLocal, m); }
@@ -149,14 +119,14 @@ bool BoxOptions::IsValid(std::string* why) const { return valid(Validate(), why)
 
 std::optional<OptionError> parse_box_mode(std::string_view name, BoxMode& mode) {
   const auto m = box_mode_from_string(name);
-  if (!m) return error("mode", fmt::format("unknown mode '{}'; choose {}", name, choices(kModes)));
+  if (!m) return error("mode", fmt::format("unknown mode '{}'; choose {}", name, enum_choices(kModes)));
   mode = *m;
   return std::nullopt;
 }
 
 std::optional<OptionError> parse_trim_method(std::string_view name, TrimMethod& trim) {
   const auto t = trim_method_from_string(name);
-  if (!t) return error("trim", fmt::format("unknown method '{}'; choose {}", name, choices(kTrims)));
+  if (!t) return error("trim", fmt::format("unknown method '{}'; choose {}", name, enum_choices(kTrims)));
   trim = *t;
   return std::nullopt;
 }

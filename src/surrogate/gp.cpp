@@ -30,8 +30,10 @@ constexpr EnumName<GpMean> kMeans[] = {{GpMean::constant, "constant"}, {GpMean::
 
 std::string_view to_string(GpKernel k) { return name_of(kKernels, k); }
 std::optional<GpKernel> parse_gp_kernel(std::string_view name) { return value_of(kKernels, name); }
+std::string gp_kernel_choices() { return enum_choices(kKernels) + " (or se)"; }
 std::string_view to_string(GpMean m) { return name_of(kMeans, m); }
 std::optional<GpMean> parse_gp_mean(std::string_view name) { return value_of(kMeans, name); }
+std::string gp_mean_choices() { return enum_choices(kMeans); }
 
 bool GpOptions::IsValid(std::string* why) const {
   auto fail = [&](std::string m) {

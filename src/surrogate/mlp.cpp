@@ -25,8 +25,10 @@ constexpr EnumName<MlpSolver> kSolvers[] = {{MlpSolver::lbfgs, "lbfgs"}, {MlpSol
 
 std::string_view to_string(Activation a) { return name_of(kActivations, a); }
 std::optional<Activation> parse_activation(std::string_view name) { return value_of(kActivations, name); }
+std::string activation_choices() { return enum_choices(kActivations); }
 std::string_view to_string(MlpSolver s) { return name_of(kSolvers, s); }
 std::optional<MlpSolver> parse_mlp_solver(std::string_view name) { return value_of(kSolvers, name); }
+std::string mlp_solver_choices() { return enum_choices(kSolvers); }
 
 bool MlpOptions::IsValid(std::string* why) const {
   auto fail = [&](std::string m) {

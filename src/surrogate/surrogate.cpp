@@ -27,6 +27,7 @@ constexpr EnumName<SurrogateKind> kKinds[] = {{SurrogateKind::mlp, "mlp"}, {Surr
 
 std::string_view to_string(SurrogateKind k) { return name_of(kKinds, k); }
 std::optional<SurrogateKind> parse_surrogate_kind(std::string_view name) { return value_of(kKinds, name); }
+std::string surrogate_kind_choices() { return enum_choices(kKinds); }
 
 bool SurrogateOptions::IsValid(std::string* why) const {
   std::string inner;

@@ -22,17 +22,17 @@ const std::vector<std::string> kKeys = {"model", "qois", "folds", "samples", "la
 // Reads the step's settings into SurrogateOptions; InputError at the offending key.
 SurrogateOptions read_options(const TomlReader& s) {
   SurrogateOptions o;
-  auto choice = [&](const char* key, const std::string& fallback, auto parse, const char* choices) {
+  auto choice = [&](const char* key, const std::string& fallback, auto parse, const std::string& choices) {
     const std::string v = s.string_or(key, fallback);
     const auto parsed = parse(v);
     if (!parsed) s.fail(key, fmt::format("unknown value '{}'; choose {}", v, choices));
     return *parsed;
   };
-  o.kind = choice("model", "gp", parse_surrogate_kind, "mlp or gp");
-  o.mlp.activation = choice("activation", "tanh", parse_activation, "tanh, relu or sigmoid");
-  o.mlp.solver = choice("solver", "lbfgs", parse_mlp_solver, "lbfgs or adam");
-  o.gp.kernel = choice("kernel", "matern52", parse_gp_kernel, "matern52 or se");
-  o.gp.mean = choice("mean", "constant", parse_gp_mean, "constant or linear");
+  o.kind = choice("model", "gp", parse_surrogate_kind, surrogate_kind_choices());
+  o.mlp.activation = choice("activation", "tanh", parse_activation, activation_choices());
+  o.mlp.solver = choice("solver", "lbfgs", parse_mlp_solver, mlp_solver_choices());
+  o.gp.kernel = choice("kernel", "matern52", parse_gp_kernel, gp_kernel_choices());
+  o.gp.mean = choice("mean", "constant", parse_gp_mean, gp_mean_choices());
   if (const toml::array* layers = s.optional_array("layers")) {
     o.mlp.hidden_layers.clear();
     for (const auto& w : *layers) {

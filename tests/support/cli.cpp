@@ -47,9 +47,11 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
-CliResult run_cli(const std::vector<std::string>& args) {
+CliResult run_cli(const std::vector<std::string>& args) { return run_program(solspace_binary(), args); }
+
+CliResult run_program(const std::string& program, const std::vector<std::string>& args) {
   TempDir tmp;
-  std::string cmd = quote(solspace_binary());
+  std::string cmd = quote(program);
   for (const auto& a : args) cmd.append(" ").append(quote(a));
   cmd.append(" >").append(quote((tmp / "out").string())).append(" 2>").append(quote((tmp / "err").string()));
   CliResult r;

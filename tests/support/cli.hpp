@@ -14,6 +14,8 @@ struct CliResult {
 // Runs build/bin/solspace with `args` (each shell-quoted) from the project root.
 CliResult run_cli(const std::vector<std::string>& args);
 std::string solspace_binary();
+// Runs any program of the build (an example) the same way.
+CliResult run_program(const std::string& program, const std::vector<std::string>& args);
 
 // solspace running in the background, for tests that signal or race it.
 class CliProcess {

@@ -7,6 +7,7 @@
 //   name_of(kColours, Colour::grey)  -> "grey"   (the first entry of a value is its name)
 //   value_of(kColours, "gray")       -> Colour::grey (a later entry of a value is an alias)
 //   enum_names(kColours)             -> {"red", "grey"} (aliases are not listed)
+//   enum_choices(kColours)           -> "red or grey"
 //
 // A table may be any array of structs with members `value` and `name`, so
 // that it can carry more per value (e.g. a solver's flags).
@@ -58,6 +59,15 @@ std::vector<std::string> enum_names(const Entry (&table)[N]) {
     if (!alias) names.emplace_back(table[i].name);
   }
   return names;
+}
+
+// The names for a message, as in "choose a, b or c".
+template <typename Entry, std::size_t N>
+std::string enum_choices(const Entry (&table)[N]) {
+  const auto names = enum_names(table);
+  std::string s;
+  for (std::size_t k = 0; k < names.size(); ++k) s += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
+  return s;
 }
 
 }  // namespace solspace

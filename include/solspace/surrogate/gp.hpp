@@ -27,10 +27,12 @@ namespace solspace {
 enum class GpKernel { squared_exponential, matern52 };
 std::string_view to_string(GpKernel k);
 std::optional<GpKernel> parse_gp_kernel(std::string_view name);  // "se"/"squared_exponential", "matern52"
+std::string gp_kernel_choices();  // for messages: "squared_exponential or matern52 (or se)"
 
 enum class GpMean { constant, linear };
 std::string_view to_string(GpMean m);
 std::optional<GpMean> parse_gp_mean(std::string_view name);
+std::string gp_mean_choices();
 
 struct GpOptions {
   GpKernel kernel = GpKernel::matern52;

@@ -19,10 +19,12 @@ namespace solspace {
 enum class Activation { tanh, relu, sigmoid };
 std::string_view to_string(Activation a);
 std::optional<Activation> parse_activation(std::string_view name);
+std::string activation_choices();  // for messages: "tanh, relu or sigmoid"
 
 enum class MlpSolver { lbfgs, adam };
 std::string_view to_string(MlpSolver s);
 std::optional<MlpSolver> parse_mlp_solver(std::string_view name);
+std::string mlp_solver_choices();
 
 struct MlpOptions {
   std::vector<int> hidden_layers{32, 32};

@@ -29,6 +29,7 @@ namespace solspace {
 enum class SurrogateKind { mlp, gp };
 std::string_view to_string(SurrogateKind k);
 std::optional<SurrogateKind> parse_surrogate_kind(std::string_view name);
+std::string surrogate_kind_choices();
 
 struct SurrogateOptions {
   SurrogateKind kind = SurrogateKind::gp;
