@@ -4,6 +4,11 @@ target_compile_options(solspace_flags INTERFACE -Wall -Wextra -Wpedantic)
 if(SOLSPACE_SANITIZE)
   target_compile_options(solspace_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(solspace_flags INTERFACE -fsanitize=address,undefined)
+  # -O1 (ASan's recommended level) and line tables only (-g1: enough for the
+  # sanitizers' stack traces) halve the sanitizer build's compile time against
+  # RelWithDebInfo's -O2 -g (docs/benchmarks.md, "CI time"); they come after
+  # the build type's flags, so they win.
+  target_compile_options(solspace_flags INTERFACE -O1 -g1)
 endif()
 
 # solspace_module(NAME SOURCES ... [DEPS public deps ...] [PRIVATE_DEPS ...])
