@@ -261,52 +261,47 @@ WorstCaseResult worst_known_design(const DesignArchive& archive, const std::vect
   return r;
 }
 
-WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, const Box& box,
-                                const WorstCaseOptions& options, const DesignArchive* known, DesignArchive* record,
-                                std::size_t budget) {
-  Search s(problem, evaluator, box, record, budget);
-  s.result().searched = true;
-  s.keep_examined_ = options.critical_designs > 0;
+namespace {
+
+// The corners to try first: all of them in few dimensions; otherwise those the
+// known designs' slopes and worst designs point to, then random ones.
+std::set<Corner> select_corners(Search& s, const WorstCaseOptions& options, const DesignArchive* known,
+                                const std::vector<std::size_t>& inside, bool enumerate) {
   const std::size_t nf = s.free_dims();
-
-  // Known designs in the box: free seeds. (Indices are taken before this
-  // search appends to the archive.)
-  std::vector<std::size_t> inside;
-  if (known) inside = known->inside(box);
-  for (auto i : inside)
-    s.consider(known->design(i), known->margins(i), known->worst_margin(i), known->design_class(i) == DesignClass::failed,
-               known->error(i));
-  s.result().seeds += inside.size();
-
-  // Corners, face centres, the centre, and edge midpoints in few dimensions.
   std::set<Corner> corners;
-  const bool enumerate = nf < 63 && (std::uint64_t{1} << nf) <= options.max_corners;
-  s.result().all_corners = enumerate;
   if (enumerate) {
     for (std::uint64_t mask = 0; mask < (std::uint64_t{1} << nf); ++mask) {
       Corner c(nf);
       for (std::size_t k = 0; k < nf; ++k) c[k] = static_cast<char>((mask >> k) & 1U);
       corners.insert(c);
     }
-  } else {
-    if (known) slope_corners(*known, inside, s, corners);
-    // Corners on the side of the worst known designs.
-    std::vector<std::size_t> order = inside;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return known->worst_margin(a) < known->worst_margin(b); });
-    for (std::size_t k = 0; k < order.size() && corners.size() < options.max_corners / 2; ++k) {
-      const auto z = s.to_unit(known->design(order[k]));
-      Corner c(nf);
-      for (std::size_t j = 0; j < nf; ++j) c[j] = z[j] > 0.5 ? 1 : 0;
-      corners.insert(c);
-    }
-    std::mt19937_64 rng(options.seed);
-    for (std::size_t tries = 0; corners.size() < options.max_corners && tries < 4 * options.max_corners; ++tries) {
-      Corner c(nf);
-      for (auto& bit : c) bit = static_cast<char>(rng() & 1U);
-      corners.insert(c);
-    }
+    return corners;
   }
-  std::vector<Corner> corner_list(corners.begin(), corners.end());
+  if (known) slope_corners(*known, inside, s, corners);
+  // Corners on the side of the worst known designs.
+  std::vector<std::size_t> order = inside;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return known->worst_margin(a) < known->worst_margin(b); });
+  for (std::size_t k = 0; k < order.size() && corners.size() < options.max_corners / 2; ++k) {
+    const auto z = s.to_unit(known->design(order[k]));
+    Corner c(nf);
+    for (std::size_t j = 0; j < nf; ++j) c[j] = z[j] > 0.5 ? 1 : 0;
+    corners.insert(c);
+  }
+  std::mt19937_64 rng(options.seed);
+  for (std::size_t tries = 0; corners.size() < options.max_corners && tries < 4 * options.max_corners; ++tries) {
+    Corner c(nf);
+    for (auto& bit : c) bit = static_cast<char>(rng() & 1U);
+    corners.insert(c);
+  }
+  return corners;
+}
+
+// The seed points in the unit cube of the free variables: the corners (first,
+// in their order), the face centres, the centre, and the edge midpoints when
+// every corner is tried and the edges fit the budget of corners.
+std::vector<std::vector<double>> seed_points(const std::vector<Corner>& corner_list, std::size_t nf, bool enumerate,
+                                             const WorstCaseOptions& options) {
+  if (nf == 0) return {{}};
   std::vector<std::vector<double>> seeds;
   for (const auto& c : corner_list) seeds.push_back(corner_point(c));
   for (std::size_t k = 0; k < nf; ++k)
@@ -325,7 +320,89 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
         seeds.push_back(z);
       }
   }
-  if (nf == 0) seeds.assign(1, {});
+  return seeds;
+}
+
+// The most critical distinct starting points of the local searches: seeds,
+// known designs and the worst design so far, no two within 0.05 (unit cube,
+// max norm) of each other.
+std::vector<std::vector<double>> local_search_starts(Search& s, const WorstCaseOptions& options,
+                                                     const std::vector<std::vector<double>>& seeds,
+                                                     const std::vector<double>& seed_values, const DesignArchive* known,
+                                                     const std::vector<std::size_t>& inside) {
+  const std::size_t nf = s.free_dims();
+  struct Start {
+    std::vector<double> z;
+    double value;
+  };
+  std::vector<Start> candidates;
+  for (std::size_t k = 0; k < seed_values.size(); ++k) candidates.push_back({seeds[k], seed_values[k]});
+  for (auto i : inside) candidates.push_back({s.to_unit(known->design(i)), known->worst_margin(i)});
+  if (s.result().found()) candidates.push_back({s.to_unit(s.result().design), s.result().worst_margin});
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Start& a, const Start& b) { return a.value < b.value; });
+  std::vector<std::vector<double>> starts;
+  for (const auto& c : candidates) {
+    if (starts.size() >= options.local_starts) break;
+    const bool distinct = std::all_of(starts.begin(), starts.end(), [&](const std::vector<double>& z) {
+      double dist = 0.0;
+      for (std::size_t k = 0; k < nf; ++k) dist = std::max(dist, std::fabs(z[k] - c.z[k]));
+      return dist > 0.05;
+    });
+    if (distinct) starts.push_back(c.z);
+  }
+  return starts;
+}
+
+// Local searches (NLopt) from each start, within the search's budget.
+void local_searches(Search& s, const WorstCaseOptions& options, const std::vector<std::vector<double>>& starts) {
+  const std::size_t nf = s.free_dims();
+  const std::size_t per_search = options.local_evaluations ? options.local_evaluations : 20 * (nf + 1);
+  detail::LocalProblem lp;
+  lp.dims = nf;
+  lp.objective = [&](const std::vector<double>& z, bool& stop) {
+    const auto v = s.evaluate({z});
+    if (v.empty()) {
+      stop = true;
+      return 0.0;
+    }
+    if (s.result().failed || s.remaining() == 0) stop = true;
+    return v[0];
+  };
+  for (const auto& z0 : starts) {
+    if (s.result().failed) break;
+    // A search the budget cuts short (or skips) is not a full search: a
+    // clean result then does not certify.
+    if (s.remaining() < per_search) s.result().budget_exhausted = true;
+    if (s.remaining() == 0) break;
+    ++s.result().local_searches;
+    detail::minimise_in_unit_cube(lp, z0, options.local_optimizer, std::min(per_search, s.remaining()), options.tolerance);
+  }
+}
+
+}  // namespace
+
+WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, const Box& box,
+                                const WorstCaseOptions& options, const DesignArchive* known, DesignArchive* record,
+                                std::size_t budget) {
+  Search s(problem, evaluator, box, record, budget);
+  s.result().searched = true;
+  s.keep_examined_ = options.critical_designs > 0;
+  const std::size_t nf = s.free_dims();
+
+  // Known designs in the box: free seeds. (Indices are taken before this
+  // search appends to the archive.)
+  std::vector<std::size_t> inside;
+  if (known) inside = known->inside(box);
+  for (auto i : inside)
+    s.consider(known->design(i), known->margins(i), known->worst_margin(i), known->design_class(i) == DesignClass::failed,
+               known->error(i));
+  s.result().seeds += inside.size();
+
+  const bool enumerate = nf < 63 && (std::uint64_t{1} << nf) <= options.max_corners;
+  s.result().all_corners = enumerate;
+  const std::set<Corner> corners = select_corners(s, options, known, inside, enumerate);
+  const std::vector<Corner> corner_list(corners.begin(), corners.end());
+  const auto seeds = seed_points(corner_list, nf, enumerate, options);
   const auto w = s.evaluate(seeds);
   s.result().seeds += w.size();
   s.result().corners += std::min(w.size(), corner_list.size());
@@ -346,50 +423,7 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
     if (s.result().failed) return finish();
   }
 
-  // Local searches from the most critical distinct starting points.
-  if (nf > 0 && options.local_starts > 0) {
-    struct Start {
-      std::vector<double> z;
-      double value;
-    };
-    std::vector<Start> candidates;
-    for (std::size_t k = 0; k < w.size(); ++k) candidates.push_back({seeds[k], w[k]});
-    for (auto i : inside) candidates.push_back({s.to_unit(known->design(i)), known->worst_margin(i)});
-    if (s.result().found()) candidates.push_back({s.to_unit(s.result().design), s.result().worst_margin});
-    std::stable_sort(candidates.begin(), candidates.end(), [](const Start& a, const Start& b) { return a.value < b.value; });
-    std::vector<std::vector<double>> starts;
-    for (const auto& c : candidates) {
-      if (starts.size() >= options.local_starts) break;
-      const bool distinct = std::all_of(starts.begin(), starts.end(), [&](const std::vector<double>& z) {
-        double dist = 0.0;
-        for (std::size_t k = 0; k < nf; ++k) dist = std::max(dist, std::fabs(z[k] - c.z[k]));
-        return dist > 0.05;
-      });
-      if (distinct) starts.push_back(c.z);
-    }
-    const std::size_t per_search = options.local_evaluations ? options.local_evaluations : 20 * (nf + 1);
-    detail::LocalProblem lp;
-    lp.dims = nf;
-    lp.objective = [&](const std::vector<double>& z, bool& stop) {
-      const auto v = s.evaluate({z});
-      if (v.empty()) {
-        stop = true;
-        return 0.0;
-      }
-      if (s.result().failed || s.remaining() == 0) stop = true;
-      return v[0];
-    };
-    for (const auto& z0 : starts) {
-      if (s.result().failed) break;
-      // A search the budget cuts short (or skips) is not a full search: a
-      // clean result then does not certify.
-      if (s.remaining() < per_search) s.result().budget_exhausted = true;
-      if (s.remaining() == 0) break;
-      ++s.result().local_searches;
-      detail::minimise_in_unit_cube(lp, z0, options.local_optimizer, std::min(per_search, s.remaining()),
-                                    options.tolerance);
-    }
-  }
+  if (nf > 0 && options.local_starts > 0) local_searches(s, options, local_search_starts(s, options, seeds, w, known, inside));
   return finish();
 }
 
