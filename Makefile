@@ -16,7 +16,7 @@ setup:
 	@scripts/setup
 
 configure: setup
-	@$(CMAKE) -S . -B $(BUILD_DIR) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 > $(BUILD_DIR).configure.log || (cat $(BUILD_DIR).configure.log; exit 1)
+	@$(CMAKE) -S . -B $(BUILD_DIR) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 > $(BUILD_DIR).configure.log 2>&1 || (cat $(BUILD_DIR).configure.log; exit 1)
 
 # Everything: the libraries, the CLI, the tests and the benchmarks.
 build: configure
@@ -27,7 +27,7 @@ build-main: configure
 	@$(CMAKE) --build $(BUILD_DIR) --target solspace
 
 build-asan: setup
-	@$(CMAKE) -S . -B $(ASAN_DIR) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOLSPACE_SANITIZE=ON -DSOLSPACE_BUILD_BENCH=OFF > $(ASAN_DIR).configure.log || (cat $(ASAN_DIR).configure.log; exit 1)
+	@$(CMAKE) -S . -B $(ASAN_DIR) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOLSPACE_SANITIZE=ON -DSOLSPACE_BUILD_BENCH=OFF > $(ASAN_DIR).configure.log 2>&1 || (cat $(ASAN_DIR).configure.log; exit 1)
 	@$(CMAKE) --build $(ASAN_DIR)
 
 run: build-main
