@@ -16,6 +16,7 @@ constexpr EnumName<AnchorMotion> kAnchorMotions[] = {
 
 std::string to_string(AnchorMotion m) { return std::string(name_of(kAnchorMotions, m)); }
 std::optional<AnchorMotion> anchor_motion_from_string(std::string_view name) { return value_of(kAnchorMotions, name); }
+std::string anchor_motion_choices() { return enum_choices(kAnchorMotions); }
 
 Operator::Operator(std::string name, int body, Vec2 point, OperatorProperties properties)
     : ForceElement(std::move(name)), body_(body), point_(std::move(point)), p_(std::move(properties)) {

@@ -38,10 +38,13 @@ constexpr EnumName<Quantity> kQuantities[] = {
 
 std::string to_string(JointKind k) { return std::string(name_of(kJointKinds, k)); }
 std::optional<JointKind> joint_kind_from_string(std::string_view name) { return value_of(kJointKinds, name); }
+std::string joint_kind_choices() { return enum_choices(kJointKinds); }
 std::string to_string(ForceKind k) { return std::string(name_of(kForceKinds, k)); }
 std::optional<ForceKind> force_kind_from_string(std::string_view name) { return value_of(kForceKinds, name); }
+std::string force_kind_choices() { return enum_choices(kForceKinds); }
 std::string to_string(CaseKind k) { return std::string(name_of(kCaseKinds, k)); }
 std::optional<CaseKind> case_kind_from_string(std::string_view name) { return value_of(kCaseKinds, name); }
+std::string case_kind_choices() { return enum_choices(kCaseKinds); }
 std::string to_string(Quantity q) { return std::string(name_of(kQuantities, q)); }
 std::optional<Quantity> quantity_from_string(std::string_view name) { return value_of(kQuantities, name); }
 std::vector<std::string> quantity_names() { return enum_names(kQuantities); }

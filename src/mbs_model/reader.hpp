@@ -41,6 +41,15 @@ class MachineReader {
   void claim(std::vector<std::string>& taken, const std::string& name, const TomlReader& r, std::string_view key,
              const std::string& kind) const;
   std::vector<const toml::table*> table_array(std::string_view key) const;
+  // The tables of an array of named tables ([[force]], [[load_case]],
+  // [[output]]), each with a reader that names it by its `name`, checked to
+  // be non-empty and unique among the `kind`.
+  struct NamedTable {
+    const toml::table& table;
+    TomlReader reader;
+    std::string name;
+  };
+  std::vector<NamedTable> named_tables(std::string_view key, const std::string& kind) const;
 
   // Sections, in the order they are read.
   void read_header();

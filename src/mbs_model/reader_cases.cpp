@@ -38,19 +38,15 @@ int axis_of(const TomlReader& r, std::string_view key, const char* fallback) {
 }  // namespace
 
 void MachineReader::read_cases() {
-  std::vector<std::string> taken;
-  std::size_t index = 0;
-  for (const toml::table* t : table_array("load_case")) {
-    ++index;
-    TomlReader first(*t, file_, fmt::format("[[load_case]] #{}", index));
+  for (const NamedTable& named : named_tables("load_case", "load case")) {
+    const toml::table* t = &named.table;
+    const TomlReader& r = named.reader;
     CaseSpec c;
-    c.name = first.string("name");
-    TomlReader r(*t, file_, fmt::format("[[load_case]] '{}'", c.name));
-    claim(taken, c.name, r, "name", "load case");
+    c.name = named.name;
     c.where = location(*t, r.context());
     const std::string type = r.string("type");
     const auto kind = case_kind_from_string(type);
-    if (!kind) r.fail("type", fmt::format("unknown load case type '{}'; choose static, periodic or transient", type));
+    if (!kind) r.fail("type", fmt::format("unknown load case type '{}'; choose {}", type, case_kind_choices()));
     c.kind = *kind;
     switch (c.kind) {
       case CaseKind::static_equilibrium: r.reject_unknown_keys(joined({&kCommonCaseKeys, &kStaticKeys})); break;
@@ -184,17 +180,13 @@ void MachineReader::read_limits(const TomlReader& r, CaseSpec& c) {
 }
 
 void MachineReader::read_outputs() {
-  std::vector<std::string> taken;
-  std::size_t index = 0;
-  for (const toml::table* t : table_array("output")) {
-    ++index;
-    TomlReader first(*t, file_, fmt::format("[[output]] #{}", index));
+  for (const NamedTable& named : named_tables("output", "output")) {
+    const toml::table* t = &named.table;
+    const TomlReader& r = named.reader;
     OutputSpec o;
-    o.name = first.string("name");
-    TomlReader r(*t, file_, fmt::format("[[output]] '{}'", o.name));
+    o.name = named.name;
     if (!is_identifier(o.name))
       r.fail("name", "an output is a QoI: its name must be an identifier (letters, digits and _)");
-    claim(taken, o.name, r, "name", "output");
     o.where = location(*t, r.context());
     const std::string case_name = r.string("case");
     o.load_case = m_.find_case(case_name);

@@ -138,6 +138,20 @@ void MachineReader::claim(std::vector<std::string>& taken, const std::string& na
   taken.push_back(name);
 }
 
+std::vector<MachineReader::NamedTable> MachineReader::named_tables(std::string_view key, const std::string& kind) const {
+  std::vector<NamedTable> out;
+  std::vector<std::string> taken;
+  std::size_t index = 0;
+  for (const toml::table* t : table_array(key)) {
+    ++index;
+    const std::string name = TomlReader(*t, file_, fmt::format("[[{}]] #{}", key, index)).string("name");
+    TomlReader r(*t, file_, fmt::format("[[{}]] '{}'", key, name));
+    claim(taken, name, r, "name", kind);
+    out.push_back({*t, std::move(r), name});
+  }
+  return out;
+}
+
 std::vector<const toml::table*> MachineReader::table_array(std::string_view key) const {
   std::vector<const toml::table*> out;
   const toml::node* n = root_.get(key);

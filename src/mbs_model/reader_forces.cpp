@@ -8,21 +8,15 @@
 namespace solspace::mbs_model {
 
 void MachineReader::read_forces() {
-  std::vector<std::string> taken;
-  std::size_t index = 0;
-  for (const toml::table* t : table_array("force")) {
-    ++index;
-    TomlReader first(*t, file_, fmt::format("[[force]] #{}", index));
+  for (const NamedTable& named : named_tables("force", "force element")) {
+    const toml::table* t = &named.table;
+    const TomlReader& r = named.reader;
     ForceSpec f;
-    f.name = first.string("name");
-    TomlReader r(*t, file_, fmt::format("[[force]] '{}'", f.name));
-    claim(taken, f.name, r, "name", "force element");
+    f.name = named.name;
     const std::string type = r.string("type");
     const auto kind = force_kind_from_string(type);
     if (!kind)
-      r.fail("type", fmt::format("unknown force element type '{}'; choose spring_damper, bushing, impact, point_force "
-                                 "or operator",
-                                 type));
+      r.fail("type", fmt::format("unknown force element type '{}'; choose {}", type, force_kind_choices()));
     f.kind = *kind;
     f.where = location(*t, r.context());
     read_force_detail(r, f);
@@ -132,7 +126,7 @@ OperatorSpec MachineReader::read_operator(const TomlReader& r, const ForceSpec& 
   o.damping = vector2_or(r, "damping", 0.0, 0.0);
   const std::string anchor = r.string_or("anchor", "hold");
   const auto motion = mbs::anchor_motion_from_string(anchor);
-  if (!motion) r.fail("anchor", fmt::format("unknown anchor motion '{}'; choose hold, follow or path", anchor));
+  if (!motion) r.fail("anchor", fmt::format("unknown anchor motion '{}'; choose {}", anchor, mbs::anchor_motion_choices()));
   o.anchor = *motion;
   if (o.anchor == mbs::AnchorMotion::follow) {
     o.follow = point(r, "follow");

@@ -17,9 +17,7 @@ void MachineReader::read_joints() {
     const std::string type = first.string("type");
     const auto kind = joint_kind_from_string(type);
     if (!kind)
-      first.fail("type", fmt::format("unknown joint type '{}'; choose free, translational, revolute, prismatic, fixed "
-                                     "or slider_crank",
-                                     type));
+      first.fail("type", fmt::format("unknown joint type '{}'; choose {}", type, joint_kind_choices()));
     JointSpec j;
     j.kind = *kind;
     if (j.kind == JointKind::slider_crank) {

@@ -26,6 +26,7 @@ namespace solspace::mbs {
 enum class AnchorMotion { hold, follow, path };
 std::string to_string(AnchorMotion m);
 std::optional<AnchorMotion> anchor_motion_from_string(std::string_view name);
+std::string anchor_motion_choices();
 
 struct OperatorProperties {
   double stiffness_x = 0.0, damping_x = 0.0, stiffness_z = 0.0, damping_z = 0.0;  // N/m, N s/m

@@ -61,6 +61,7 @@ struct BodySpec {
 enum class JointKind { free, translational, revolute, prismatic, fixed, slider_crank };
 std::string to_string(JointKind k);
 std::optional<JointKind> joint_kind_from_string(std::string_view name);
+std::string joint_kind_choices();  // for messages: "free, ..., fixed or slider_crank"
 int coordinate_count(JointKind k);
 // Coordinate names of a joint kind: "x", "z", "angle", "offset".
 std::vector<std::string> coordinate_names(JointKind k);
@@ -132,6 +133,7 @@ struct OperatorSpec {
 enum class ForceKind { spring_damper, bushing, impact, point_force, operator_hand };
 std::string to_string(ForceKind k);  // operator_hand: "operator"
 std::optional<ForceKind> force_kind_from_string(std::string_view name);
+std::string force_kind_choices();
 
 struct ForceSpec {
   std::string name;
@@ -152,6 +154,7 @@ struct CoordinateRef {
 enum class CaseKind { static_equilibrium, periodic, transient };
 std::string to_string(CaseKind k);  // static_equilibrium: "static"
 std::optional<CaseKind> case_kind_from_string(std::string_view name);
+std::string case_kind_choices();
 
 // A run that leaves these bounds fails with the reason.
 struct LimitSpec {
