@@ -6,6 +6,7 @@ target_include_directories(solspace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/solspace
 target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   solspace::core
   solspace::sampling
+  solspace::store
   solspace::models
   solspace::vibration
   solspace::mbs

@@ -21,6 +21,7 @@ namespace {
 
 struct BoxCliOptions {
   std::string problem;
+  std::string store;
   BoxOptions box;  // its defaults are the flags' defaults
   std::string mode = std::string(to_string(box.mode));
   std::string trim = std::string(to_string(box.trim));
@@ -79,9 +80,7 @@ int run_box(const BoxCliOptions& o) {
   std::optional<Box> start_box;
   if (!o.start_box.empty()) start_box = read_box_file(p, o.start_box);
 
-  EvaluatorOptions eo;
-  eo.threads = o.threads;
-  Evaluator ev(lp.model, eo);
+  Evaluator ev(lp.model, command_evaluator_options(lp, o.threads, o.store));
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
   if (!o.quiet && tty) {
@@ -141,6 +140,7 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabi
       ->default_str(fmt::format("{}", o->space_samples));
   sub.add_option("--trim", o->trim, "trimming against bad samples: best|greedy|centre-first|classic")->default_str(o->trim);
   add_threads_option(sub, o->threads);
+  add_store_option(sub, o->store);
   sub.add_option("--table", o->table, "component-requirements CSV (default: BOX-requirements.csv beside the box file)");
   sub.add_flag("-q,--quiet", o->quiet, "no progress line");
   sub.add_option("-o,--output", o->output, "box JSON file to write")->required();

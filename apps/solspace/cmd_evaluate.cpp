@@ -3,6 +3,9 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "solspace/core/csv.hpp"
+#include "solspace/core/files.hpp"
+#include "solspace/core/samples.hpp"
 #include "solspace/core/classification.hpp"
 #include "solspace/core/json.hpp"
 #include "solspace/models/evaluator.hpp"
@@ -15,15 +18,57 @@ struct EvaluateOptions {
   std::string design = "reference";
   std::vector<std::string> set;
   bool json = false;
+  std::string designs;  // a list of designs (CSV), Dakota's list parameter study
+  std::string output;
+  std::string store;
+  unsigned threads = 0;
 };
 
+// The designs of a list: one row per design, a column per variable (any
+// order; other columns are ignored). A missing column, a field that is no
+// number, or a value outside its variable's bounds is an input error naming
+// the file, the line and the column.
+Matrix read_design_list(const Problem& p, const std::string& file) {
+  const CsvTable t = read_csv_file(file);
+  std::vector<std::size_t> cols;
+  for (const auto& v : p.variables) cols.push_back(t.require_column(v.name));
+  Matrix x(static_cast<Eigen::Index>(t.rows.size()), static_cast<Eigen::Index>(p.dims()));
+  for (std::size_t r = 0; r < t.rows.size(); ++r)
+    for (std::size_t j = 0; j < p.dims(); ++j) {
+      const Variable& v = p.variables[j];
+      const double value = t.number(r, cols[j]);
+      if (!(value >= v.lower && value <= v.upper))
+        throw InputError(fmt::format("{}:{}: column '{}': {} lies outside the variable's bounds [{}, {}]", file, t.lines[r], v.name,
+                                     t.rows[r][cols[j]], fmt_num(v.lower, 8), fmt_num(v.upper, 8)));
+      x(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(j)) = value;
+    }
+  if (x.rows() == 0) throw InputError(fmt::format("{}: the list holds no design", file));
+  return x;
+}
+
+int run_evaluate_list(const EvaluateOptions& o) {
+  if (o.output.empty()) throw InputError("--designs needs -o RESULTS.csv");
+  if (!o.set.empty() || o.json) throw InputError("--designs: --set and --json apply to one design; leave them out");
+  const LoadedProblem lp = load(o.problem);
+  const Problem& p = lp.problem;
+  const Matrix x = read_design_list(p, o.designs);
+  Evaluator ev(lp.model, command_evaluator_options(lp, o.threads, o.store, progress_printer("evaluate")));
+  const EvaluationBatch r = ev.evaluate(x);
+  end_progress();
+  const ClassifiedBatch c = classify(p, r);
+  write_file_atomically(o.output, samples_csv(p, x, r, c));
+  fmt::print("{} designs from {}: {} good, {} bad, {} failed -> {}{}\n", x.rows(), o.designs, c.count(DesignClass::good),
+             c.count(DesignClass::bad), c.count(DesignClass::failed), o.output, store_note(ev));
+  return 0;
+}
+
 int run_evaluate(const EvaluateOptions& o) {
+  if (!o.designs.empty()) return run_evaluate_list(o);
+  if (!o.output.empty()) throw InputError("-o: only with --designs LIST.csv (one design is printed)");
   const LoadedProblem lp = load(o.problem, o.json);
   const Problem& p = lp.problem;
   const std::vector<double> x = select_design(p, o.design, o.set);
-  EvaluatorOptions eo;
-  eo.threads = 1;
-  Evaluator ev(lp.model, eo);
+  Evaluator ev(lp.model, command_evaluator_options(lp, 1, o.store));
   const EvaluationBatch r = ev.evaluate_one(x);
   const ClassifiedBatch c = classify(p, r);
   if (o.json) {
@@ -59,7 +104,13 @@ SOLSPACE_COMMAND({"evaluate", "Evaluate one design (a named design, optionally m
   sub.add_option("--design", o->design, "named design to start from")->default_str("reference");
   sub.add_option("--set", o->set, "override a variable: VAR=VALUE (repeatable)");
   sub.add_flag("--json", o->json, "print one JSON object instead of tables");
-  sub.footer("Example: solspace evaluate examples/crash2d/problem.toml --design reference --set F1=5e5 --json");
+  sub.add_option("--designs", o->designs,
+                 "evaluate a list of designs instead: a CSV with a column per variable (other columns are ignored)");
+  sub.add_option("-o,--output", o->output, "with --designs: the results CSV to write (the columns of solspace sample)");
+  add_threads_option(sub, o->threads);
+  add_store_option(sub, o->store);
+  sub.footer("Example: solspace evaluate examples/crash2d/problem.toml --design reference --set F1=5e5 --json\n"
+             "Example: solspace evaluate examples/crash2d/problem.toml --designs plan.csv -o results.csv");
   return [o] { return run_evaluate(*o); };
 }});
 

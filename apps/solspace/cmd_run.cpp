@@ -18,6 +18,7 @@ struct RunCliOptions {
   std::optional<std::uint64_t> seed;
   bool resume = false;
   unsigned threads = 0;
+  std::string store;
 };
 
 int run_run(const RunCliOptions& o) {
@@ -28,6 +29,7 @@ int run_run(const RunCliOptions& o) {
   ro.seed = o.seed;
   ro.resume = o.resume;
   ro.threads = o.threads;
+  ro.store = o.store;
   ro.progress = progress_printer("  progress");
   ro.log = [](const std::string& line) {
     end_progress();
@@ -50,6 +52,9 @@ SOLSPACE_COMMAND({"run", "Run the steps of the problem file's [workflow] and wri
   sub.add_option("--seed", o->seed, "overrides the [workflow] seed");
   sub.add_flag("--resume", o->resume, "reuse the finished steps of an earlier run in the same folder");
   add_threads_option(sub, o->threads);
+  sub.add_option("--store", o->store,
+                 "evaluation store (SQLite) to look designs up in and add them to (default: the problem's [store] file, "
+                 "or OUTDIR/evaluations.sqlite for expensive models)");
   std::string kinds;
   for (const auto& [k, d] : workflow::step_kinds()) kinds += fmt::format("\n  {:<14} {}", k, d);
   sub.footer("Example: solspace run examples/rammer/problem.toml -o out/rammer\nStep kinds:" + kinds);

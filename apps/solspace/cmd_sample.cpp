@@ -23,6 +23,7 @@ struct SampleOptions {
   std::string box;
   unsigned threads = 0;
   std::string output;
+  std::string store;
 };
 
 int run_sample(const SampleOptions& o) {
@@ -37,10 +38,7 @@ int run_sample(const SampleOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const Matrix x = sample_box(*method, space, o.n, o.seed);
-  EvaluatorOptions eo;
-  eo.threads = o.threads;
-  eo.progress = progress_printer("sample");
-  Evaluator ev(lp.model, eo);
+  Evaluator ev(lp.model, command_evaluator_options(lp, o.threads, o.store, progress_printer("sample")));
   const auto t_eval = std::chrono::steady_clock::now();
   const EvaluationBatch r = ev.evaluate(x);
   const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_eval).count();
@@ -49,10 +47,10 @@ int run_sample(const SampleOptions& o) {
   write_file_atomically(o.output, samples_csv(p, x, r, c));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  fmt::print("{} designs ({}, seed {}{}): {} good, {} bad, {} failed; {:.4g} evaluations/s on {} thread{}; wall time {:.3g} s -> {}\n",
+  fmt::print("{} designs ({}, seed {}{}): {} good, {} bad, {} failed; {:.4g} evaluations/s on {} thread{}; wall time {:.3g} s -> {}{}\n",
              o.n, to_string(*method), o.seed, o.box.empty() ? "" : ", in " + o.box, c.count(DesignClass::good),
              c.count(DesignClass::bad), c.count(DesignClass::failed), static_cast<double>(o.n) / std::max(eval_s, 1e-9),
-             ev.threads(), ev.threads() == 1 ? "" : "s", wall, o.output);
+             ev.threads(), ev.threads() == 1 ? "" : "s", wall, o.output, store_note(ev));
   return 0;
 }
 
@@ -66,6 +64,7 @@ SOLSPACE_COMMAND({"sample", "Sample the design space (or a box), evaluate and cl
   sub.add_option("--seed", o->seed, "random seed")->default_str("1");
   sub.add_option("--box", o->box, "sample inside this box (a box JSON file) instead of the design space");
   add_threads_option(sub, o->threads);
+  add_store_option(sub, o->store);
   sub.add_option("-o,--output", o->output, "samples CSV to write")->required();
   sub.footer("Example: solspace sample examples/crash2d/problem.toml -n 1000 --method lhs --seed 7 -o samples.csv\n"
              "The CSV has the columns id, each variable, each QoI, good, violated, status, error.");

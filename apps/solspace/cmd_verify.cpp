@@ -23,6 +23,7 @@ VerifyOptions defaults() {
 struct VerifyCliOptions {
   std::string problem;
   std::string box;
+  std::string store;
   VerifyOptions verify = defaults();  // the flags' defaults
   std::string method = std::string(to_string(verify.method));
   bool no_search = !verify.worst_case_search;
@@ -63,10 +64,7 @@ int run_verify(const VerifyCliOptions& o) {
   const Problem& p = lp.problem;
   const VerifyOptions vo = verify_options(o);
   const Box box = read_box_file(p, o.box);
-  EvaluatorOptions eo;
-  eo.threads = o.threads;
-  if (!o.json) eo.progress = progress_printer("verify");
-  Evaluator ev(lp.model, eo);
+  Evaluator ev(lp.model, command_evaluator_options(lp, o.threads, o.store, o.json ? ProgressCallback() : progress_printer("verify")));
   const Verification v = verify_box(p, ev, box, vo);
   end_progress();
   const int code = v.violates ? kExitViolates : 0;
@@ -141,6 +139,7 @@ SOLSPACE_COMMAND({"verify", "Verify a box independently: fresh sample, purity bo
   add_count_option(sub, "--space-samples", o->verify.space_samples, "design-space samples for the retained solution space (0: skip)", 0)
       ->default_str(fmt::format("{}", o->verify.space_samples));
   add_threads_option(sub, o->threads);
+  add_store_option(sub, o->store);
   sub.add_flag("--json", o->json, "print one JSON object instead of text");
   sub.footer("Exit status: 0 when no bad design is found, 3 when the box holds a bad design (sample or worst case).\n"
              "Example: solspace verify examples/crash2d/problem.toml --box out/crash-box.json -n 100000");

@@ -9,6 +9,7 @@
 #include "solspace/core/csv.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/parallel.hpp"
+#include "solspace/problem/store.hpp"
 
 namespace solspace::cli {
 
@@ -82,6 +83,26 @@ CLI::Option* add_threads_option(CLI::App& sub, unsigned& target) {
   const long long limit = 4LL * hardware_threads();
   return add_integer_option(sub, "--threads", target,
                      fmt::format("worker threads: 0 for all hardware threads (default), at most {}", limit), 0, limit);
+}
+
+CLI::Option* add_store_option(CLI::App& sub, std::string& target) {
+  return sub.add_option("--store", target,
+                        "evaluation store (SQLite): designs it holds are not computed again, new ones are added "
+                        "(default: the problem's [store] file, for expensive models)");
+}
+
+EvaluatorOptions command_evaluator_options(const LoadedProblem& loaded, unsigned threads, const std::string& store,
+                                           ProgressCallback progress) {
+  EvaluatorOptions eo;
+  eo.threads = threads;
+  eo.progress = std::move(progress);
+  use_store(eo, loaded.problem, open_problem_store(loaded, store, ""));
+  return eo;
+}
+
+std::string store_note(const Evaluator& evaluator) {
+  if (!evaluator.store()) return "";
+  return fmt::format(" ({} of them found in the store {})", evaluator.store_hits(), evaluator.store()->path().string());
 }
 
 std::string fmt_num(double v, int significant) {

@@ -44,6 +44,15 @@ CLI::Option* add_count_option(CLI::App& sub, const std::string& name, int& targe
 // --threads: 0 (all hardware threads) to 4 times the hardware threads.
 CLI::Option* add_threads_option(CLI::App& sub, unsigned& target);
 
+// --store FILE: the evaluation store to look designs up in and add them to.
+CLI::Option* add_store_option(CLI::App& sub, std::string& target);
+// The Evaluator of a command: `threads`, `progress`, and the store (--store
+// FILE, or the problem's [store] file for an expensive model).
+EvaluatorOptions command_evaluator_options(const LoadedProblem& loaded, unsigned threads, const std::string& store,
+                                           ProgressCallback progress = {});
+// " (N of them found in the store FILE)" after an evaluation; "" without a store.
+std::string store_note(const Evaluator& evaluator);
+
 // A progress callback that prints "done/total, ETA" to stderr on long runs.
 ProgressCallback progress_printer(std::string label);
 void end_progress();

@@ -96,10 +96,15 @@ FileCheck check_file(const fs::path& path) {
   return {text.size(), fnv1a64(text)};
 }
 
-FolderLock::FolderLock(const fs::path& folder, const std::string& what) {
+namespace {
+fs::path folder_lock_file(const fs::path& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);
-  const fs::path file = folder / ".solspace.lock";
+  return folder / ".solspace.lock";
+}
+}  // namespace
+
+FileLock::FileLock(const fs::path& file, const fs::path& subject, const std::string& what) {
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw RuntimeError(fmt::format("{}: cannot open the lock file: {}", file.string(), std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -109,11 +114,11 @@ FolderLock::FolderLock(const fs::path& folder, const std::string& what) {
     ::close(fd_);
     fd_ = -1;
     if (err != EWOULDBLOCK)
-      throw RuntimeError(fmt::format("{}: cannot lock {}: {}", folder.string(), file.string(), std::strerror(err)));
+      throw RuntimeError(fmt::format("{}: cannot lock {}: {}", subject.string(), file.string(), std::strerror(err)));
     const std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("another process");
     throw InputError(fmt::format("{}: {} is in use by {} (a second writer would mix its files); wait for it to end or "
-                                 "choose another folder",
-                                 folder.string(), what, holder));
+                                 "choose another one",
+                                 subject.string(), what, holder));
   }
   const std::string me = fmt::format("process {}", ::getpid());
   if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
@@ -121,10 +126,12 @@ FolderLock::FolderLock(const fs::path& folder, const std::string& what) {
   }
 }
 
-FolderLock::~FolderLock() {
+FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
-FolderLock::FolderLock(FolderLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+FileLock::FileLock(FileLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+
+FolderLock::FolderLock(const fs::path& folder, const std::string& what) : lock_(folder_lock_file(folder), folder, what) {}
 
 }  // namespace solspace

@@ -58,6 +58,10 @@ bool EvaluatorOptions::IsValid(std::string* why) const {
     if (why) *why = "progress_interval must be positive";
     return false;
   }
+  if (store && model_identity.empty()) {
+    if (why) *why = "a store needs the model's identity (model_identity)";
+    return false;
+  }
   return true;
 }
 
@@ -73,6 +77,8 @@ Evaluator::Evaluator(Model model, EvaluatorOptions options) : model_(std::move(m
     for (unsigned t = 1; t < threads_; ++t) copies_.push_back(model_.clone());
   }
   names_ = model_.output_names();
+  if (options_.store)
+    store_model_ = options_.store->model(options_.model_identity, model_.name(), model_.input_names(), names_);
 }
 
 void Evaluator::evaluate_range(const Model& model, const Matrix& designs, std::size_t first, std::size_t count,
@@ -110,6 +116,48 @@ void Evaluator::evaluate_range(const Model& model, const Matrix& designs, std::s
 EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
   model_.check_inputs(designs);
   const auto n = static_cast<std::size_t>(designs.rows());
+  if (!options_.store) {
+    EvaluationBatch out = compute(designs, {});
+    evaluations_ += n;
+    return out;
+  }
+  // The store first; the model computes only what it lacks, and each chunk
+  // it finishes is stored at once, so that a kill loses at most the chunks
+  // running at the time.
+  EvaluationBatch out;
+  out.resize(n, names_.size());
+  const std::vector<bool> found = options_.store->lookup(store_model_, designs, out);
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!found[i]) missing.push_back(i);
+  Matrix todo(static_cast<Eigen::Index>(missing.size()), designs.cols());
+  for (std::size_t k = 0; k < missing.size(); ++k) todo.row(static_cast<Eigen::Index>(k)) = designs.row(static_cast<Eigen::Index>(missing[k]));
+  const EvaluationBatch computed = compute(todo, [&](const EvaluationBatch& computing, std::size_t first, std::size_t count,
+                                                     double seconds) {
+    EvaluationBatch part;
+    part.resize(count, names_.size());
+    std::vector<std::size_t> rows(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      rows[k] = first + k;
+      part.values.row(static_cast<Eigen::Index>(k)) = computing.values.row(static_cast<Eigen::Index>(first + k));
+      part.status[k] = computing.status[first + k];
+      part.errors[k] = computing.errors[first + k];
+    }
+    options_.store->insert(store_model_, todo, rows, part, std::vector<double>(count, seconds / static_cast<double>(count)));
+  });
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    out.values.row(static_cast<Eigen::Index>(missing[k])) = computed.values.row(static_cast<Eigen::Index>(k));
+    out.status[missing[k]] = computed.status[k];
+    out.errors[missing[k]] = computed.errors[k];
+  }
+  evaluations_ += n;
+  store_hits_ += n - missing.size();
+  return out;
+}
+
+EvaluationBatch Evaluator::compute(const Matrix& designs,
+                                   const ChunkDone& chunk_done) {
+  const auto n = static_cast<std::size_t>(designs.rows());
   EvaluationBatch out;
   out.resize(n, names_.size());
   if (n == 0) return out;
@@ -137,10 +185,11 @@ EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
   parallel_for(chunks, po, [&](std::size_t c, unsigned worker) {
     const std::size_t first = c * chunk;
     const std::size_t count = std::min(chunk, n - first);
+    const auto t0 = std::chrono::steady_clock::now();
     evaluate_range(copies_.empty() ? model_ : copies_[worker], designs, first, count, out);
+    if (chunk_done) chunk_done(out, first, count, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     done.fetch_add(count);
   });
-  evaluations_ += n;
   return out;
 }
 

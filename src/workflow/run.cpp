@@ -10,6 +10,7 @@
 #include "solspace/core/files.hpp"
 #include "solspace/core/interrupt.hpp"
 #include "solspace/core/toml_reader.hpp"
+#include "solspace/problem/store.hpp"
 #include "solspace/report/report.hpp"
 #include "solspace/sampling/sampling.hpp"
 #include "solspace/workflow/step.hpp"
@@ -45,51 +46,14 @@ std::string now_iso() {
   return buf;
 }
 
-// The contents of every existing file that a string in `node` names,
-// relative to `base` (nested tables and arrays included): a model's
-// parameter file, a box file, a component problem. Editing such a file then
-// invalidates what was computed from it. A named TOML file's own [model]
-// files count too (a component problem's parameter file), a few levels deep,
-// and so do the words of a command line that name files (its script).
-// Strings that name no file (a kind, a mode) add nothing.
-void append_named_files(const toml::node& node, const fs::path& base, const std::string& key, std::ostream& out,
-                        int depth = 0) {
-  if (const auto* t = node.as_table()) {
-    for (const auto& [k, v] : *t) append_named_files(v, base, key + "." + std::string(k.str()), out, depth);
-  } else if (const auto* a = node.as_array()) {
-    for (std::size_t i = 0; i < a->size(); ++i)
-      append_named_files(*a->get(i), base, fmt::format("{}[{}]", key, i), out, depth);
-  } else if (const auto* str = node.as_string()) {
-    std::error_code ec;
-    const fs::path f = base / str->get();
-    if (!fs::is_regular_file(f, ec)) {
-      // A command line: the words that name files (the script it runs).
-      std::istringstream words(str->get());
-      for (std::string word; words >> word;)
-        if (fs::is_regular_file(base / word, ec)) out << "\n[file " << key << " " << word << "]\n" << read_file(base / word);
-      return;
-    }
-    const std::string text = read_file(f);
-    out << "\n[file " << key << "]\n" << text;
-    if (f.extension() != ".toml" || depth >= 3) return;
-    toml::table parsed;
-    try {
-      parsed = parse_toml_string(text, f.string());
-    } catch (const InputError&) {
-      return;  // not valid TOML: its text above is enough, and its step will say what is wrong
-    }
-    if (const toml::table* model = parsed["model"].as_table())
-      append_named_files(*model, f.parent_path(), key + ">model", out, depth + 1);
-  }
-}
-
 // What every step's results depend on: the problem without its [workflow]
-// section, plus the contents of files the [model] table names (a parameter
+// and [store] sections, plus the contents of files the [model] table names (a parameter
 // file, a surrogate, a script). Editing one step's settings then reruns only
 // that step and those after it.
 std::string problem_fingerprint(const Problem& p) {
   toml::table root = p.document->root;
   root.erase("workflow");
+  root.erase("store");  // where evaluations are kept changes no result
   std::ostringstream ss;
   ss << root;
   if (const toml::table* model = root["model"].as_table()) append_named_files(*model, p.folder(), "model", ss);
@@ -159,7 +123,7 @@ class WorkflowRun {
         seed_(options.seed.value_or(spec_.seed)),
         log_(options.log ? options.log : [](const std::string& s) { fmt::print(stderr, "{}\n", s); }),
         outdir_(options.outdir),
-        evaluator_(loaded.model, evaluator_options(options)),
+        options_(options),
         reuse_chain_(options.resume) {}
 
   RunSummary run() {
@@ -169,6 +133,8 @@ class WorkflowRun {
     // One run per output folder at a time: two would mix their files.
     const FolderLock lock(outdir_, "the output folder");
     if (reuse_chain_) previous_ = read_manifest(outdir_);  // under the lock: no other run writes it now
+    // The store after the folder's lock, so that a second run is told the folder is in use.
+    evaluator_.emplace(loaded_.model, evaluator_options());
     start_manifest();
     std::uint64_t chain = fnv1a64(SOLSPACE_VERSION, problem_hash_ ^ seed_);
     for (std::size_t i = 0; i < spec_.steps.size(); ++i) {
@@ -191,10 +157,11 @@ class WorkflowRun {
   }
 
  private:
-  static EvaluatorOptions evaluator_options(const RunOptions& options) {
+  EvaluatorOptions evaluator_options() const {
     EvaluatorOptions eo;
-    eo.threads = options.threads;
-    eo.progress = options.progress;
+    eo.threads = options_.threads;
+    eo.progress = options_.progress;
+    use_store(eo, problem_, open_problem_store(loaded_, options_.store, outdir_ / kStoreFileName));
     return eo;
   }
 
@@ -209,7 +176,8 @@ class WorkflowRun {
     manifest_["problem_file"] = problem_.origin();
     manifest_["problem_hash"] = hex(problem_hash_);
     manifest_["seed"] = seed_;
-    manifest_["threads"] = evaluator_.threads();
+    manifest_["threads"] = evaluator_->threads();
+    if (const auto& store = evaluator_->store()) manifest_["store"] = store->path().string();
     manifest_["started"] = now_iso();
     manifest_["steps"] = Json::array();
   }
@@ -258,9 +226,9 @@ class WorkflowRun {
     log_(fmt::format("{} {}: {}", counter(i), s.name, kind.description));
 
     const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t evals0 = evaluator_.evaluations();
+    const std::size_t evals0 = evaluator_->evaluations(), hits0 = evaluator_->store_hits();
     const std::uint64_t step_seed = derive_seed(seed_, fnv1a64(s.name));
-    StepContext ctx{loaded_, problem_, evaluator_, s, TomlReader(*s.settings, spec_.file, fmt::format("[[workflow.step]] '{}'", s.name)),
+    StepContext ctx{loaded_, problem_, *evaluator_, s, TomlReader(*s.settings, spec_.file, fmt::format("[[workflow.step]] '{}'", s.name)),
                     dir, outdir_, step_seed, finished_, log_};
     Json& r = manifest_["steps"].back();
     StepResult result;
@@ -281,11 +249,12 @@ class WorkflowRun {
                                      s.kind, e.what(), outdir_.string()));
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::size_t evals = evaluator_.evaluations() - evals0;
+    const std::size_t evals = evaluator_->evaluations() - evals0, hits = evaluator_->store_hits() - hits0;
     r["status"] = "done";
     r["seed"] = step_seed;
     r["wall_s"] = wall;
     r["evaluations"] = evals;
+    if (hits) r["store_hits"] = hits;
     if (result.other_evaluations) r["other_evaluations"] = result.other_evaluations;
     r["files"] = result.files;
     r["checks"] = file_checks(dir, result.files);
@@ -293,7 +262,8 @@ class WorkflowRun {
     save_manifest();
     finished_.push_back({s.name, s.kind, dir, result.summary});
     summary_.steps.push_back({s.name, s.kind, "done", wall, evals, ""});
-    log_(fmt::format("      done in {:.2f} s, {} evaluations{}", wall, evals,
+    log_(fmt::format("      done in {:.2f} s, {} evaluations{}{}", wall, evals,
+                     hits ? fmt::format(" ({} found in the store)", hits) : "",
                      result.other_evaluations ? fmt::format(" (+ {} of other models)", result.other_evaluations) : ""));
   }
 
@@ -304,7 +274,8 @@ class WorkflowRun {
   const std::function<void(const std::string&)> log_;
   const fs::path outdir_;
   Json previous_;  // run.json of the earlier run, with --resume
-  Evaluator evaluator_;
+  const RunOptions& options_;
+  std::optional<Evaluator> evaluator_;  // made under the folder's lock, with the store
   bool reuse_chain_;
   std::uint64_t problem_hash_ = 0;
   Json manifest_;

@@ -42,8 +42,10 @@ std::map<std::string, std::string> data_files(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const auto rel = fs::relative(e.path(), dir).string();
-    // The run's record and report, and the lock file (it names the process), are not results.
+    // The run's record and report, the lock file (it names the process) and
+    // the evaluation store (with SQLite's journal files) are not results.
     if (rel == "run.json" || rel == "report.html" || rel == "report-data.json" || rel == ".solspace.lock") continue;
+    if (rel.rfind("evaluations.sqlite", 0) == 0) continue;
     files[rel] = slurp(e.path());
   }
   return files;

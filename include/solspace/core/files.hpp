@@ -31,20 +31,29 @@ struct FileCheck {
 FileCheck check_file(const std::filesystem::path& path);  // InputError when unreadable
 std::uint64_t fnv1a64(std::string_view text, std::uint64_t seed = 1469598103934665603ULL);
 
-// An advisory lock on a folder (flock on a lock file in it), held as long as
-// the object lives: two runs into one output folder, or two writers of one
-// store, would mix their files. The second gets an InputError that names the
-// folder and the process that holds it.
-class FolderLock {
+// An advisory lock (flock on `lock_file`), held as long as the object lives:
+// two runs into one output folder, or two writers of one store, would mix
+// their files. The second gets an InputError that names `subject` (what the
+// lock protects), `what` it is, and the process that holds it.
+class FileLock {
  public:
-  FolderLock(const std::filesystem::path& folder, const std::string& what);
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-  FolderLock(FolderLock&& other) noexcept;
+  FileLock(const std::filesystem::path& lock_file, const std::filesystem::path& subject, const std::string& what);
+  ~FileLock();
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  FileLock(FileLock&& other) noexcept;
 
  private:
   int fd_ = -1;
+};
+
+// The lock of a folder: FOLDER/.solspace.lock (created with the folder).
+class FolderLock {
+ public:
+  FolderLock(const std::filesystem::path& folder, const std::string& what);
+
+ private:
+  FileLock lock_;
 };
 
 }  // namespace solspace

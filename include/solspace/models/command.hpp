@@ -61,6 +61,8 @@ class CommandModel {
   ThreadSafety thread_safety() const { return ThreadSafety::constant; }
   std::string name() const { return "command"; }
   std::size_t preferred_batch_size() const { return spec_->batch_size; }
+  // An external simulator: its evaluations are kept in the evaluation store.
+  bool expensive() const { return true; }
   const CommandSpec& spec() const { return *spec_; }
 
  private:

@@ -12,6 +12,7 @@
 #include "solspace/core/evaluation.hpp"
 #include "solspace/core/matrix.hpp"
 #include "solspace/models/model.hpp"
+#include "solspace/store/store.hpp"
 
 namespace solspace {
 
@@ -29,6 +30,11 @@ struct EvaluatorOptions {
   std::size_t batch_size = 0;    // designs per model call; 0: the model's preference
   ProgressCallback progress;     // called on the calling thread, about every progress_interval
   std::chrono::milliseconds progress_interval{500};
+  // When set, designs are looked up in the store first and every design
+  // evaluated is stored (one transaction per chunk), under `model_identity`
+  // (what the model's results depend on; required with a store).
+  std::shared_ptr<EvaluationStore> store;
+  std::string model_identity;
 
   bool IsValid(std::string* why = nullptr) const;
 };
@@ -45,13 +51,21 @@ class Evaluator {
 
   const Model& model() const { return model_; }
   unsigned threads() const { return threads_; }
-  // Designs evaluated through this evaluator so far.
+  // Designs evaluated through this evaluator so far (found in the store or computed).
   std::size_t evaluations() const { return evaluations_; }
+  // Of those, the designs the store held, which the model did not compute.
+  std::size_t store_hits() const { return store_hits_; }
+  const std::shared_ptr<EvaluationStore>& store() const { return options_.store; }
   void set_progress(ProgressCallback cb) { options_.progress = std::move(cb); }
 
  private:
   void evaluate_range(const Model& model, const Matrix& designs, std::size_t first, std::size_t count,
                       EvaluationBatch& out) const;
+  // Evaluates every row on the model; `chunk_done(results, first, count,
+  // seconds)` is called on the worker's thread after each chunk, when rows
+  // [first, first + count) of `results` are final.
+  using ChunkDone = std::function<void(const EvaluationBatch&, std::size_t, std::size_t, double)>;
+  EvaluationBatch compute(const Matrix& designs, const ChunkDone& chunk_done);
 
   Model model_;
   EvaluatorOptions options_;
@@ -59,6 +73,8 @@ class Evaluator {
   std::vector<Model> copies_;  // one per worker for ThreadSafety::basic
   std::vector<std::string> names_;
   std::size_t evaluations_ = 0;
+  std::size_t store_hits_ = 0;
+  std::int64_t store_model_ = 0;  // the model's id in the store
 };
 
 }  // namespace solspace

@@ -14,6 +14,8 @@
 //   ThreadSafety thread_safety() const;   // default: ThreadSafety::basic
 //   std::string name() const;             // default: "model"
 //   std::size_t preferred_batch_size() const;  // default: 1024
+//   bool expensive() const;               // default: false. An expensive model's
+//        // evaluations are kept in the evaluation store (store/store.hpp)
 //   TimeSeries time_series(std::span<const double> design) const;
 //        // dynamic models: the simulated signals of one design, for
 //        // `solspace simulate` and the report's time plots
@@ -77,6 +79,8 @@ template <typename T>
 concept HasName = requires(const T& t) { { t.name() } -> std::convertible_to<std::string>; };
 template <typename T>
 concept HasBatchSize = requires(const T& t) { { t.preferred_batch_size() } -> std::convertible_to<std::size_t>; };
+template <typename T>
+concept HasCost = requires(const T& t) { { t.expensive() } -> std::convertible_to<bool>; };
 }  // namespace detail
 
 template <typename T>
@@ -106,6 +110,7 @@ class Model {
   ThreadSafety thread_safety() const { return impl_->thread_safety(); }
   std::string name() const { return impl_->name(); }
   std::size_t preferred_batch_size() const { return impl_->preferred_batch_size(); }
+  bool expensive() const { return impl_->expensive(); }
   bool has_time_series() const { return impl_->has_time_series(); }
   // Throws std::logic_error when the model does not simulate over time.
   TimeSeries time_series(std::span<const double> design) const { return impl_->time_series(design); }
@@ -139,6 +144,7 @@ class Model {
     virtual ThreadSafety thread_safety() const = 0;
     virtual std::string name() const = 0;
     virtual std::size_t preferred_batch_size() const = 0;
+    virtual bool expensive() const = 0;
     virtual bool has_time_series() const = 0;
     virtual TimeSeries time_series(std::span<const double> design) const = 0;
     virtual std::shared_ptr<Concept> clone() const = 0;
@@ -160,6 +166,10 @@ class Model {
     std::size_t preferred_batch_size() const override {
       if constexpr (detail::HasBatchSize<T>) return value.preferred_batch_size();
       else return 1024;
+    }
+    bool expensive() const override {
+      if constexpr (detail::HasCost<T>) return value.expensive();
+      else return false;
     }
     bool has_time_series() const override { return detail::HasTimeSeries<T>; }
     TimeSeries time_series(std::span<const double> design) const override {

@@ -62,6 +62,9 @@ struct RunOptions {
   bool quiet = false;
   std::function<void(const std::string&)> log;  // progress and step lines; default: stderr
   ProgressCallback progress;                     // evaluation progress on long steps
+  // The evaluation store (problem/store.hpp); "" : the problem's [store]
+  // file, or OUTDIR/evaluations.sqlite for an expensive model.
+  std::filesystem::path store;
 };
 
 struct StepReport {

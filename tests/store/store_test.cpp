@@ -1,0 +1,243 @@
+// The evaluation store: exact round trips, one writer, refusals that name the
+// file, and the Evaluator computing only what the store lacks, with results
+// identical to a run without it.
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "solspace/core/error.hpp"
+#include "solspace/models/evaluator.hpp"
+#include "solspace/problem/load.hpp"
+#include "solspace/problem/store.hpp"
+#include "solspace/store/store.hpp"
+#include "temp_dir.hpp"
+
+namespace solspace {
+namespace {
+
+// y = x0 + x1 / 3, z = x0 * x1; fails for x0 < 0 ("negative x0"). Counts the
+// designs it computes in a counter shared by its copies.
+struct CountingModel {
+  std::shared_ptr<std::atomic<std::size_t>> computed = std::make_shared<std::atomic<std::size_t>>(0);
+  std::vector<std::string> input_names() const { return {"a", "b"}; }
+  std::vector<std::string> output_names() const { return {"y", "z"}; }
+  ThreadSafety thread_safety() const { return ThreadSafety::constant; }
+  std::size_t preferred_batch_size() const { return 7; }
+  void evaluate(const Matrix& x, EvaluationBatch& out) const {
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      computed->fetch_add(1);
+      if (x(i, 0) < 0.0) {
+        out.fail(static_cast<std::size_t>(i), "negative x0");
+        continue;
+      }
+      out.values(i, 0) = x(i, 0) + x(i, 1) / 3.0;
+      out.values(i, 1) = x(i, 0) * x(i, 1);
+    }
+  }
+};
+
+Matrix designs(std::size_t n, double offset = 0.0) {
+  Matrix x(static_cast<Eigen::Index>(n), 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    x(static_cast<Eigen::Index>(i), 0) = (i % 5 == 4 ? -1.0 : 0.1) * (static_cast<double>(i) + offset) / 7.0;
+    x(static_cast<Eigen::Index>(i), 1) = std::sqrt(static_cast<double>(i) + 0.1 + offset);
+  }
+  return x;
+}
+
+void expect_same(const EvaluationBatch& a, const EvaluationBatch& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.status[i], b.status[i]) << "design " << i;
+    EXPECT_EQ(a.errors[i], b.errors[i]) << "design " << i;
+    if (!a.ok(i)) continue;
+    for (Eigen::Index j = 0; j < a.values.cols(); ++j)  // bit for bit
+      EXPECT_EQ(a.values(static_cast<Eigen::Index>(i), j), b.values(static_cast<Eigen::Index>(i), j)) << "design " << i;
+  }
+}
+
+EvaluatorOptions with_store(std::shared_ptr<EvaluationStore> store, unsigned threads) {
+  EvaluatorOptions o;
+  o.threads = threads;
+  o.store = std::move(store);
+  o.model_identity = "test:counting";
+  return o;
+}
+
+TEST(EvaluationStore, RoundTripIsExactAndSurvivesReopening) {
+  test::TempDir dir;
+  const auto file = dir / "e.sqlite";
+  const Matrix x = designs(30);
+  EvaluationBatch r;
+  r.resize(30, 2);
+  for (std::size_t i = 0; i < 30; ++i) {
+    r.values(static_cast<Eigen::Index>(i), 0) = 0.1 + 0.2 * static_cast<double>(i);  // not exact in binary
+    r.values(static_cast<Eigen::Index>(i), 1) = std::nextafter(1.0, 2.0) * static_cast<double>(i);
+  }
+  r.fail(3, "solver diverged at t = 0.25 s");
+  std::vector<std::size_t> rows(30);
+  for (std::size_t i = 0; i < 30; ++i) rows[i] = i;
+  {
+    auto store = EvaluationStore::open(file, StoreAccess::read_write);
+    const auto id = store->model("test:m", "test model", {"a", "b"}, {"y", "z"});
+    store->insert(id, x, rows, r, std::vector<double>(30, 0.5));
+    EXPECT_EQ(store->model("test:m", "test model", {"a", "b"}, {"y", "z"}), id);
+  }
+  const auto store = EvaluationStore::open(file, StoreAccess::read_only);
+  const auto models = store->models();
+  ASSERT_EQ(models.size(), 1u);
+  EXPECT_EQ(models[0].evaluations, 30u);
+  EXPECT_EQ(models[0].failed, 1u);
+  EXPECT_DOUBLE_EQ(models[0].seconds, 15.0);
+  EvaluationBatch found;
+  found.resize(30, 2);
+  const auto hit = store->lookup(models[0].id, x, found);
+  for (bool h : hit) EXPECT_TRUE(h);
+  expect_same(found, r);
+  EXPECT_EQ(found.errors[3], "solver diverged at t = 0.25 s");
+
+  // A design one ulp away is another design.
+  Matrix near = x.topRows(1);
+  near(0, 1) = std::nextafter(near(0, 1), 10.0);
+  EvaluationBatch none;
+  none.resize(1, 2);
+  EXPECT_FALSE(store->lookup(models[0].id, near, none)[0]);
+
+  const StoredEvaluations all = store->evaluations(models[0].id);
+  EXPECT_EQ(all.designs, x);
+  expect_same(all.results, r);
+}
+
+TEST(EvaluationStore, OneWriterAtATimeAndReadersAnyTime) {
+  test::TempDir dir;
+  const auto file = dir / "e.sqlite";
+  const auto writer = EvaluationStore::open(file, StoreAccess::read_write);
+  try {
+    EvaluationStore::open(file, StoreAccess::read_write);
+    FAIL() << "a second writer was let in";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("e.sqlite: the evaluation store is in use by process"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(EvaluationStore::open(file, StoreAccess::read_only));
+}
+
+TEST(EvaluationStore, RefusesFilesThatAreNoStoreAndModelsThatChangedTheirNames) {
+  test::TempDir dir;
+  const auto text = dir.write("notes.sqlite", "this is not a database, just some text that is long enough to be checked\n");
+  for (const auto access : {StoreAccess::read_write, StoreAccess::read_only}) {
+    try {
+      EvaluationStore::open(text, access);
+      FAIL() << "a text file was opened as a store";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("notes.sqlite"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(EvaluationStore::open(dir / "missing.sqlite", StoreAccess::read_only), InputError);
+  EXPECT_THROW(EvaluationStore::open(dir.path(), StoreAccess::read_write), InputError);
+
+  const auto store = EvaluationStore::open(dir / "e.sqlite", StoreAccess::read_write);
+  store->model("test:m", "m", {"a", "b"}, {"y"});
+  try {
+    store->model("test:m", "m", {"a", "c"}, {"y"});
+    FAIL() << "the same identity with other inputs was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("other inputs or outputs"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EvaluatorWithStore, ComputesOnlyWhatTheStoreLacksWithIdenticalResults) {
+  test::TempDir dir;
+  const Matrix x = designs(50);
+  CountingModel plain_model;
+  Evaluator plain(Model(plain_model), EvaluatorOptions{});
+  const EvaluationBatch expected = plain.evaluate(x);
+
+  const auto store = EvaluationStore::open(dir / "e.sqlite", StoreAccess::read_write);
+  CountingModel model;
+  Evaluator first(Model(model), with_store(store, 2));
+  expect_same(first.evaluate(x), expected);
+  EXPECT_EQ(model.computed->load(), 50u);
+  EXPECT_EQ(first.store_hits(), 0u);
+
+  // Again, on one thread, with 20 new designs among the old: only those are computed.
+  Matrix more(70, 2);
+  more << x, designs(20, 0.5);
+  CountingModel again_model;
+  Evaluator again(Model(again_model), with_store(store, 1));
+  const EvaluationBatch r = again.evaluate(more);
+  EXPECT_EQ(again_model.computed->load(), 20u);
+  EXPECT_EQ(again.store_hits(), 50u);
+  EXPECT_EQ(again.evaluations(), 70u);
+  CountingModel reference_model;
+  expect_same(r, Evaluator(Model(reference_model), EvaluatorOptions{}).evaluate(more));
+  // The stored failures come back as failures with their reason: never good.
+  for (std::size_t i = 4; i < 50; i += 5) {
+    EXPECT_FALSE(r.ok(i));
+    EXPECT_EQ(r.errors[i], "negative x0");
+  }
+}
+
+TEST(EvaluatorWithStore, AnotherIdentityIsAnotherModel) {
+  test::TempDir dir;
+  const auto store = EvaluationStore::open(dir / "e.sqlite", StoreAccess::read_write);
+  const Matrix x = designs(10);
+  CountingModel a;
+  Evaluator(Model(a), with_store(store, 1)).evaluate(x);
+  CountingModel b;
+  EvaluatorOptions o = with_store(store, 1);
+  o.model_identity = "test:counting-edited";
+  Evaluator(Model(b), o).evaluate(x);
+  EXPECT_EQ(b.computed->load(), 10u);
+  EXPECT_EQ(store->models().size(), 2u);
+  EvaluatorOptions missing = with_store(store, 1);
+  missing.model_identity.clear();
+  EXPECT_FALSE(missing.IsValid());
+}
+
+// The identity of a problem's model changes with what its results depend on
+// (the model's table, the files it names, the constants) and not with the
+// requirements or the workflow.
+TEST(ProblemStore, ModelIdentityFollowsWhatTheResultsDependOn) {
+  test::TempDir dir;
+  dir.write("sim.sh", "#!/bin/sh\necho one\n");
+  auto problem = [&](const std::string& constant, const std::string& limit) {
+    return load_problem(dir.write(
+        "p.toml",
+        "[problem]\nname = \"p\"\n[model]\ntype = \"command\"\ncommand = \"sh sim.sh {input} {output}\"\n[constants]\nk = " +
+            constant + "\n[[variable]]\nname = \"x\"\nlower = 0\nupper = 1\n[[qoi]]\nname = \"y\"\n[[requirement]]\nqoi = \"y\"\nmax = " +
+            limit + "\n"));
+  };
+  const std::string base = model_identity(problem("1", "2").problem);
+  EXPECT_EQ(base.rfind("command:", 0), 0u) << base;
+  EXPECT_EQ(model_identity(problem("1", "3").problem), base);  // a requirement: the same results
+  EXPECT_NE(model_identity(problem("1.5", "2").problem), base);
+  dir.write("sim.sh", "#!/bin/sh\necho two\n");  // the script the command names
+  EXPECT_NE(model_identity(problem("1", "2").problem), base);
+}
+
+TEST(ProblemStore, StoreSectionIsCheckedAtItsKeys) {
+  test::TempDir dir;
+  const std::string head = "[problem]\nname = \"p\"\n[model]\ntype = \"expression\"\n";
+  const std::string tail = "[[variable]]\nname = \"x\"\nlower = 0\nupper = 1\n[[qoi]]\nname = \"y\"\nexpression = \"x\"\n";
+  try {
+    const auto lp = load_problem(dir.write("p.toml", head + "[store]\nenabled = 3\n" + tail));
+    read_store_settings(lp.problem);
+    FAIL() << "enabled = 3 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("enabled"), std::string::npos) << e.what();
+  }
+  const auto lp = load_problem(dir.write("p.toml", head + "[store]\nenabled = true\nfile = \"s.sqlite\"\n" + tail));
+  const StoreSettings s = read_store_settings(lp.problem);
+  EXPECT_EQ(s.enabled, std::optional<bool>(true));
+  EXPECT_EQ(s.file, dir.path() / "s.sqlite");
+  // Enabled for a cheap model by the section; the file from the section.
+  const auto store = open_problem_store(lp, "", "");
+  ASSERT_TRUE(store);
+  EXPECT_EQ(store->path(), dir.path() / "s.sqlite");
+}
+
+}  // namespace
+}  // namespace solspace
