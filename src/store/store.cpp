@@ -119,17 +119,24 @@ std::shared_ptr<EvaluationStore> EvaluationStore::open(const fs::path& path, Sto
     s->fail("cannot open the evaluation store");
   sqlite3_busy_timeout(s->db_, 5000);  // a reader may briefly hold the WAL while the writer checkpoints
 
-  // A file that is not a database, or a database that is not a store.
-  Statement app(s->db_, "SELECT value FROM meta WHERE key = 'application'");
-  const bool has_meta = app.ok() && app.step() == SQLITE_ROW;
-  if (exists && fs::file_size(path, ec) > 0 && !has_meta) {
-    Statement any(s->db_, "SELECT count(*) FROM sqlite_master");
-    if (!any.ok()) s->fail("not an SQLite database (is it an evaluation store?)");
-    throw InputError(fmt::format("{}: an SQLite database, but not a solspace evaluation store", path.string()));
+  // A file that is not a database, a database that is not a store, or an
+  // empty one (new, or killed before its first transaction committed). The
+  // statements end before anything is written.
+  bool has_meta = false;
+  {
+    Statement app(s->db_, "SELECT value FROM meta WHERE key = 'application'");
+    has_meta = app.ok() && app.step() == SQLITE_ROW;
+    if (has_meta && app.text(0) != kApplication)
+      throw InputError(fmt::format("{}: an SQLite database, but not a solspace evaluation store", path.string()));
   }
-  if (has_meta && app.text(0) != kApplication)
-    throw InputError(fmt::format("{}: an SQLite database, but not a solspace evaluation store", path.string()));
-  if (has_meta) {
+  if (!has_meta) {
+    Statement tables(s->db_, "SELECT count(*) FROM sqlite_master");
+    if (!tables.ok()) s->fail("not an SQLite database (is it an evaluation store?)");
+    const bool empty = tables.step() == SQLITE_ROW && sqlite3_column_int64(tables.get(), 0) == 0;
+    if (!empty) throw InputError(fmt::format("{}: an SQLite database, but not a solspace evaluation store", path.string()));
+    if (access == StoreAccess::read_only)
+      throw InputError(fmt::format("{}: an empty evaluation store (no evaluation was ever stored)", path.string()));
+  } else {
     Statement v(s->db_, "SELECT value FROM meta WHERE key = 'schema'");
     const int version = v.ok() && v.step() == SQLITE_ROW ? std::atoi(v.text(0).c_str()) : 0;
     if (version > kSchemaVersion)
@@ -137,11 +144,10 @@ std::shared_ptr<EvaluationStore> EvaluationStore::open(const fs::path& path, Sto
                                    path.string(), version, kSchemaVersion));
   }
   if (access == StoreAccess::read_write) {
-    // WAL: readers do not block the writer, and a killed writer leaves the
-    // last committed transaction intact. NORMAL sync is durable across a
+    // The tables first, in one transaction (a kill leaves none or all);
+    // then WAL: readers do not block the writer, and a killed writer leaves
+    // the last committed transaction intact. NORMAL sync is durable across a
     // process kill (not a power cut), at a fraction of FULL's cost.
-    s->exec("PRAGMA journal_mode = WAL");
-    s->exec("PRAGMA synchronous = NORMAL");
     if (!has_meta) {
       s->exec("BEGIN");
       s->exec(kSchema);
@@ -156,6 +162,12 @@ std::shared_ptr<EvaluationStore> EvaluationStore::open(const fs::path& path, Sto
       }
       s->exec("COMMIT");
     }
+    {
+      Statement wal(s->db_, "PRAGMA journal_mode = WAL");
+      if (!wal.ok() || wal.step() != SQLITE_ROW || wal.text(0) != "wal")
+        s->fail("cannot switch the evaluation store to WAL mode (is its folder on a file system without shared memory?)");
+    }
+    s->exec("PRAGMA synchronous = NORMAL");
   }
   return s;
 }

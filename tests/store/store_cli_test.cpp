@@ -155,6 +155,8 @@ TEST(StoreCli, KillNineLosesAtMostTheRunningBatches) {
     run.signal(SIGKILL);
     EXPECT_EQ(run.wait(20), 128 + SIGKILL);
   }
+  // The simulators running at the kill finish their designs (0.15 s), unstored.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
   const std::size_t computed = lines(dir / "logs" / "log");
   ASSERT_GE(computed, 12u);
   ASSERT_LT(computed, 40u) << "the run ended before it was killed";

@@ -148,6 +148,29 @@ TEST(EvaluationStore, RefusesFilesThatAreNoStoreAndModelsThatChangedTheirNames) 
   }
 }
 
+// A store killed before its first transaction committed is an empty file (or
+// an SQLite header without tables): a writer starts it afresh, a reader says so.
+TEST(EvaluationStore, AnEmptyFileIsANewStoreAndTheStoreRunsInWalMode) {
+  test::TempDir dir;
+  const auto empty = dir.write("empty.sqlite", "");
+  try {
+    EvaluationStore::open(empty, StoreAccess::read_only);
+    FAIL() << "an empty file was read as a store";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("empty evaluation store"), std::string::npos) << e.what();
+  }
+  {
+    const auto store = EvaluationStore::open(empty, StoreAccess::read_write);
+    const auto id = store->model("test:m", "m", {"a", "b"}, {"y", "z"});
+    EvaluationBatch r;
+    r.resize(1, 2);
+    r.values << 1.0, 2.0;
+    store->insert(id, designs(1), {0}, r, {0.1});
+    EXPECT_TRUE(std::filesystem::exists(dir / "empty.sqlite-wal"));  // WAL mode
+  }
+  EXPECT_EQ(EvaluationStore::open(empty, StoreAccess::read_only)->models().at(0).evaluations, 1u);
+}
+
 TEST(EvaluatorWithStore, ComputesOnlyWhatTheStoreLacksWithIdenticalResults) {
   test::TempDir dir;
   const Matrix x = designs(50);
