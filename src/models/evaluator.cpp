@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <map>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -121,34 +122,58 @@ EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
     evaluations_ += n;
     return out;
   }
-  // The store first; the model computes only what it lacks, and each chunk
-  // it finishes is stored at once, so that a kill loses at most the chunks
-  // running at the time.
+  // The store first; the model computes only what it lacks (each distinct
+  // design once), and each chunk it finishes is stored at once, so that a
+  // kill loses at most the chunks running at the time. Failures are stored
+  // only when the whole call completes: a call that ends in EvaluationAborted
+  // (a simulator failing systematically) or Interrupted stores none of its
+  // failures, which may have been the environment's, not the design's.
   EvaluationBatch out;
   out.resize(n, names_.size());
   const std::vector<bool> found = options_.store->lookup(store_model_, designs, out);
-  std::vector<std::size_t> missing;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!found[i]) missing.push_back(i);
-  Matrix todo(static_cast<Eigen::Index>(missing.size()), designs.cols());
-  for (std::size_t k = 0; k < missing.size(); ++k) todo.row(static_cast<Eigen::Index>(k)) = designs.row(static_cast<Eigen::Index>(missing[k]));
-  const EvaluationBatch computed = compute(todo, [&](const EvaluationBatch& computing, std::size_t first, std::size_t count,
-                                                     double seconds) {
+  const auto d = static_cast<std::size_t>(designs.cols());
+  std::map<std::string, std::size_t> distinct;  // a design's bytes -> its row in `todo`
+  std::vector<std::size_t> missing, todo_row;    // rows of `designs` to compute, and their rows in `todo`
+  std::vector<std::size_t> todo_source;          // the first row of `designs` of each row of `todo`
+  std::vector<double> x(d);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (found[i]) continue;
+    for (std::size_t j = 0; j < d; ++j) x[j] = designs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    const auto [it, added] = distinct.emplace(std::string(reinterpret_cast<const char*>(x.data()), d * sizeof(double)), todo_source.size());
+    if (added) todo_source.push_back(i);
+    missing.push_back(i);
+    todo_row.push_back(it->second);
+  }
+  Matrix todo(static_cast<Eigen::Index>(todo_source.size()), designs.cols());
+  for (std::size_t k = 0; k < todo_source.size(); ++k)
+    todo.row(static_cast<Eigen::Index>(k)) = designs.row(static_cast<Eigen::Index>(todo_source[k]));
+  std::vector<double> seconds(todo_source.size(), 0.0);  // the chunk's time, shared evenly by its designs
+  auto store_rows = [&](const EvaluationBatch& results, std::size_t first, std::size_t count, bool ok) {
+    std::vector<std::size_t> rows;
+    std::vector<double> took;
+    for (std::size_t k = first; k < first + count; ++k)
+      if (results.ok(k) == ok) rows.push_back(k), took.push_back(seconds[k]);
+    if (rows.empty()) return;
     EvaluationBatch part;
-    part.resize(count, names_.size());
-    std::vector<std::size_t> rows(count);
-    for (std::size_t k = 0; k < count; ++k) {
-      rows[k] = first + k;
-      part.values.row(static_cast<Eigen::Index>(k)) = computing.values.row(static_cast<Eigen::Index>(first + k));
-      part.status[k] = computing.status[first + k];
-      part.errors[k] = computing.errors[first + k];
+    part.resize(rows.size(), names_.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      part.values.row(static_cast<Eigen::Index>(k)) = results.values.row(static_cast<Eigen::Index>(rows[k]));
+      part.status[k] = results.status[rows[k]];
+      part.errors[k] = results.errors[rows[k]];
     }
-    options_.store->insert(store_model_, todo, rows, part, std::vector<double>(count, seconds / static_cast<double>(count)));
+    options_.store->insert(store_model_, todo, rows, part, took);
+  };
+  const EvaluationBatch computed = compute(todo, [&](const EvaluationBatch& computing, std::size_t first, std::size_t count,
+                                                     double chunk_seconds) {
+    for (std::size_t k = first; k < first + count; ++k) seconds[k] = chunk_seconds / static_cast<double>(count);
+    store_rows(computing, first, count, true);
   });
+  store_rows(computed, 0, todo_source.size(), false);
   for (std::size_t k = 0; k < missing.size(); ++k) {
-    out.values.row(static_cast<Eigen::Index>(missing[k])) = computed.values.row(static_cast<Eigen::Index>(k));
-    out.status[missing[k]] = computed.status[k];
-    out.errors[missing[k]] = computed.errors[k];
+    const auto from = static_cast<Eigen::Index>(todo_row[k]);
+    out.values.row(static_cast<Eigen::Index>(missing[k])) = computed.values.row(from);
+    out.status[missing[k]] = computed.status[todo_row[k]];
+    out.errors[missing[k]] = computed.errors[todo_row[k]];
   }
   evaluations_ += n;
   store_hits_ += n - missing.size();

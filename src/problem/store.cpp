@@ -62,6 +62,8 @@ StoreSettings read_store_settings(const Problem& problem) {
 
 std::string model_identity(const Problem& problem) {
   std::ostringstream text;
+  // A new solspace may compute a built-in model differently.
+  text << "solspace " << SOLSPACE_VERSION << "\n";
   std::string type = "model";
   if (problem.document) {
     if (const toml::table* model = problem.document->root["model"].as_table()) {
@@ -69,6 +71,8 @@ std::string model_identity(const Problem& problem) {
       text << "[model]\n" << *model;
       append_named_files(*model, problem.folder(), "model", text);
     }
+    // The QoI tables: an expression model's formulas, a model's QoI settings.
+    if (const toml::array* qois = problem.document->root["qoi"].as_array()) text << "\n[qoi]\n" << *qois;
     // A surrogate in conservative mode answers by the requirements too.
     if (type == "surrogate")
       if (const toml::array* reqs = problem.document->root["requirement"].as_array()) text << "\n[requirement]\n" << *reqs;
@@ -82,8 +86,8 @@ std::string model_identity(const Problem& problem) {
 
 std::shared_ptr<EvaluationStore> open_problem_store(const LoadedProblem& loaded, const fs::path& requested,
                                                     const fs::path& fallback) {
+  const StoreSettings s = read_store_settings(loaded.problem);  // checked even when --store overrides it
   if (!requested.empty()) return EvaluationStore::open(requested, StoreAccess::read_write);
-  const StoreSettings s = read_store_settings(loaded.problem);
   if (!s.enabled.value_or(loaded.model.expensive())) return nullptr;
   const fs::path file = !s.file.empty() ? s.file : fallback;
   if (file.empty()) return nullptr;

@@ -37,6 +37,7 @@ CREATE TABLE IF NOT EXISTS evaluations (
   seconds REAL NOT NULL,
   seq INTEGER NOT NULL,   -- insertion order, for export
   PRIMARY KEY (model, design)) WITHOUT ROWID;
+CREATE INDEX IF NOT EXISTS evaluations_seq ON evaluations(seq);
 )sql";
 
 std::string now_iso() {
@@ -173,7 +174,7 @@ std::shared_ptr<EvaluationStore> EvaluationStore::open(const fs::path& path, Sto
 }
 
 EvaluationStore::~EvaluationStore() {
-  if (db_) sqlite3_close(db_);
+  if (db_) sqlite3_close_v2(db_);
 }
 
 void EvaluationStore::exec(const char* sql) const {
@@ -229,7 +230,9 @@ std::vector<bool> EvaluationStore::lookup(std::int64_t model, const Matrix& desi
     q.reset();
     q.bind(1, model);
     q.bind_blob(2, x.data(), d);
-    if (q.step() != SQLITE_ROW) continue;
+    const int rc = q.step();
+    if (rc == SQLITE_DONE) continue;  // not stored
+    if (rc != SQLITE_ROW) fail("cannot read the evaluations");
     if (sqlite3_column_int(q.get(), 0) == 1) {
       if (!q.doubles(1, y.data(), outputs)) continue;  // a row of another shape: evaluate again
       for (std::size_t j = 0; j < outputs; ++j) out.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = y[j];
@@ -249,7 +252,8 @@ void EvaluationStore::insert(std::int64_t model, const Matrix& designs, const st
   exec("BEGIN IMMEDIATE");
   try {
     Statement seq(db_, "SELECT coalesce(max(seq), 0) FROM evaluations");
-    std::int64_t next = seq.ok() && seq.step() == SQLITE_ROW ? sqlite3_column_int64(seq.get(), 0) + 1 : 1;
+    if (!seq.ok() || seq.step() != SQLITE_ROW) fail("cannot read the evaluations");
+    std::int64_t next = sqlite3_column_int64(seq.get(), 0) + 1;
     Statement put(db_, "INSERT OR REPLACE INTO evaluations(model, design, ok, qois, error, seconds, seq) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
     if (!put.ok()) fail("cannot write the evaluations");
     const auto d = static_cast<std::size_t>(designs.cols());
@@ -282,7 +286,8 @@ std::vector<StoredModel> EvaluationStore::models() const {
               "SELECT m.id, m.identity, m.description, m.inputs, m.outputs, count(e.model), coalesce(sum(1 - e.ok), 0), "
               "coalesce(sum(e.seconds), 0) FROM models m LEFT JOIN evaluations e ON e.model = m.id GROUP BY m.id ORDER BY m.id");
   if (!q.ok()) fail("cannot read the models");
-  while (q.step() == SQLITE_ROW) {
+  int rc = SQLITE_ROW;
+  while ((rc = q.step()) == SQLITE_ROW) {
     StoredModel m;
     m.id = sqlite3_column_int64(q.get(), 0);
     m.identity = q.text(1);
@@ -294,6 +299,7 @@ std::vector<StoredModel> EvaluationStore::models() const {
     m.seconds = sqlite3_column_double(q.get(), 7);
     out.push_back(std::move(m));
   }
+  if (rc != SQLITE_DONE) fail("cannot read the models");
   return out;
 }
 
@@ -310,7 +316,8 @@ StoredEvaluations EvaluationStore::evaluations(std::int64_t model) const {
   s.bind(1, model);
   std::vector<double> x(d), y(q);
   std::size_t i = 0;
-  while (i < n && s.step() == SQLITE_ROW) {
+  int rc = SQLITE_ROW;
+  while (i < n && (rc = s.step()) == SQLITE_ROW) {
     if (!s.doubles(0, x.data(), d)) throw InputError(fmt::format("{}: a stored design of the wrong size", path_.string()));
     for (std::size_t j = 0; j < d; ++j) out.designs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = x[j];
     if (sqlite3_column_int(s.get(), 1) == 1 && s.doubles(2, y.data(), q)) {
@@ -320,6 +327,18 @@ StoredEvaluations EvaluationStore::evaluations(std::int64_t model) const {
     }
     out.seconds.push_back(sqlite3_column_double(s.get(), 4));
     ++i;
+  }
+  if (i < n && rc != SQLITE_DONE) fail("cannot read the evaluations");
+  if (i < n) {  // fewer rows than counted (a writer replaced some meanwhile): keep those read
+    out.designs.conservativeResize(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+    EvaluationBatch kept;
+    kept.resize(i, q);
+    for (std::size_t k = 0; k < i; ++k) {
+      kept.values.row(static_cast<Eigen::Index>(k)) = out.results.values.row(static_cast<Eigen::Index>(k));
+      kept.status[k] = out.results.status[k];
+      kept.errors[k] = out.results.errors[k];
+    }
+    out.results = std::move(kept);
   }
   return out;
 }

@@ -155,9 +155,14 @@ TEST(StoreCli, KillNineLosesAtMostTheRunningBatches) {
     run.signal(SIGKILL);
     EXPECT_EQ(run.wait(20), 128 + SIGKILL);
   }
-  // The simulators running at the kill finish their designs (0.15 s), unstored.
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  const std::size_t computed = lines(dir / "logs" / "log");
+  // The simulators running at the kill finish their designs (0.15 s), unstored:
+  // wait until the log has not grown for a second (at most 20 s).
+  std::size_t computed = lines(dir / "logs" / "log");
+  for (auto quiet_since = std::chrono::steady_clock::now(), deadline = quiet_since + std::chrono::seconds(20);
+       std::chrono::steady_clock::now() - quiet_since < std::chrono::seconds(1) && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (const std::size_t now = lines(dir / "logs" / "log"); now != computed) computed = now, quiet_since = std::chrono::steady_clock::now();
+  }
   ASSERT_GE(computed, 12u);
   ASSERT_LT(computed, 40u) << "the run ended before it was killed";
   const long long kept = stored(store);

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "solspace/core/error.hpp"
 #include "solspace/models/evaluator.hpp"
@@ -152,6 +153,16 @@ TEST(EvaluationStore, RefusesFilesThatAreNoStoreAndModelsThatChangedTheirNames) 
 // an SQLite header without tables): a writer starts it afresh, a reader says so.
 TEST(EvaluationStore, AnEmptyFileIsANewStoreAndTheStoreRunsInWalMode) {
   test::TempDir dir;
+  {
+    // An SQLite header and no table: a writer killed before its first commit.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "header.sqlite").c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "PRAGMA user_version = 7", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+    ASSERT_GT(std::filesystem::file_size(dir / "header.sqlite"), 0u);
+    const auto store = EvaluationStore::open(dir / "header.sqlite", StoreAccess::read_write);
+    EXPECT_TRUE(store->models().empty());
+  }
   const auto empty = dir.write("empty.sqlite", "");
   try {
     EvaluationStore::open(empty, StoreAccess::read_only);
@@ -203,6 +214,40 @@ TEST(EvaluatorWithStore, ComputesOnlyWhatTheStoreLacksWithIdenticalResults) {
   }
 }
 
+// Duplicates within a batch are computed once; a call that ends in
+// EvaluationAborted keeps its good designs but none of its failures (they may
+// be the environment's: a licence server, a missing program).
+TEST(EvaluatorWithStore, DuplicatesOnceAndNoFailuresOfAnAbortedCall) {
+  test::TempDir dir;
+  const auto store = EvaluationStore::open(dir / "e.sqlite", StoreAccess::read_write);
+  Matrix x(6, 2);
+  x << 0.1, 1.0, 0.2, 1.0, 0.1, 1.0, 0.1, 1.0, -0.3, 1.0, 0.2, 1.0;
+  CountingModel model;
+  const EvaluationBatch r = Evaluator(Model(model), with_store(store, 2)).evaluate(x);
+  EXPECT_EQ(model.computed->load(), 3u);
+  EXPECT_EQ(r.values(0, 0), r.values(2, 0));
+  EXPECT_EQ(r.values(3, 1), r.values(0, 1));
+  EXPECT_FALSE(r.ok(4));
+  EXPECT_EQ(store->models().at(0).evaluations, 3u);
+
+  // A model that fails its first chunk's negative designs, then aborts.
+  struct Aborting : CountingModel {
+    void evaluate(const Matrix& designs, EvaluationBatch& out) const {
+      if (designs(0, 1) > 5.0) throw EvaluationAborted("every design fails the same way: licence server not reachable");
+      CountingModel::evaluate(designs, out);
+    }
+  };
+  const auto aborted_store = EvaluationStore::open(dir / "a.sqlite", StoreAccess::read_write);
+  Matrix y(14, 2);
+  for (Eigen::Index i = 0; i < 14; ++i) y.row(i) << (i % 2 ? -0.5 : 0.5) * static_cast<double>(i + 1), i < 7 ? 1.0 : 9.0;
+  EvaluatorOptions o = with_store(aborted_store, 1);
+  o.batch_size = 7;
+  EXPECT_THROW(Evaluator(Model(Aborting{}), o).evaluate(y), EvaluationAborted);
+  const auto kept = aborted_store->models().at(0);
+  EXPECT_EQ(kept.evaluations, 4u);  // the first chunk's 4 good designs
+  EXPECT_EQ(kept.failed, 0u);
+}
+
 TEST(EvaluatorWithStore, AnotherIdentityIsAnotherModel) {
   test::TempDir dir;
   const auto store = EvaluationStore::open(dir / "e.sqlite", StoreAccess::read_write);
@@ -234,6 +279,11 @@ TEST(ProblemStore, ModelIdentityFollowsWhatTheResultsDependOn) {
             limit + "\n"));
   };
   const std::string base = model_identity(problem("1", "2").problem);
+  // An expression model's formulas are in [[qoi]]: editing one is another model.
+  const std::string expr = "[problem]\nname = \"p\"\n[model]\ntype = \"expression\"\n[[variable]]\nname = \"x\"\nlower = 0\n"
+                           "upper = 1\n[[qoi]]\nname = \"y\"\nexpression = ";
+  EXPECT_NE(model_identity(load_problem(dir.write("e.toml", expr + "\"2*x\"\n")).problem),
+            model_identity(load_problem(dir.write("e.toml", expr + "\"3*x\"\n")).problem));
   EXPECT_EQ(base.rfind("command:", 0), 0u) << base;
   EXPECT_EQ(model_identity(problem("1", "3").problem), base);  // a requirement: the same results
   EXPECT_NE(model_identity(problem("1.5", "2").problem), base);
