@@ -62,8 +62,6 @@ StoreSettings read_store_settings(const Problem& problem) {
 
 std::string model_identity(const Problem& problem) {
   std::ostringstream text;
-  // A new solspace may compute a built-in model differently.
-  text << "solspace " << SOLSPACE_VERSION << "\n";
   std::string type = "model";
   if (problem.document) {
     if (const toml::table* model = problem.document->root["model"].as_table()) {
@@ -77,6 +75,9 @@ std::string model_identity(const Problem& problem) {
     if (type == "surrogate")
       if (const toml::array* reqs = problem.document->root["requirement"].as_array()) text << "\n[requirement]\n" << *reqs;
   }
+  // A new solspace may compute a built-in model differently; a simulator's
+  // results are its own.
+  if (type != "command") text << "\nsolspace " << SOLSPACE_VERSION << "\n";
   text << "\n[constants]\n";
   for (const auto& [name, value] : problem.constants) text << name << " = " << fmt::format("{:.17g}", value) << "\n";
   text << "[variables]\n";
