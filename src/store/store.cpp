@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/clock.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/json.hpp"
 
@@ -39,15 +40,6 @@ CREATE TABLE IF NOT EXISTS evaluations (
   PRIMARY KEY (model, design)) WITHOUT ROWID;
 CREATE INDEX IF NOT EXISTS evaluations_seq ON evaluations(seq);
 )sql";
-
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // A prepared statement, finalized when it goes out of scope.
 class Statement {

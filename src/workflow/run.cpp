@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/clock.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/files.hpp"
 #include "solspace/core/interrupt.hpp"
@@ -36,15 +37,6 @@ const FinishedStep& StepContext::latest(const std::string& kind) const {
 namespace {
 
 std::string hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
-
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // What every step's results depend on: the problem without its [workflow]
 // and [store] sections, plus the contents of files the [model] table names (a parameter
