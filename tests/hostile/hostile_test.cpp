@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "cli.hpp"
+#include "command_problem.hpp"
 #include "solspace/core/files.hpp"
 #include "temp_dir.hpp"
 
@@ -36,33 +37,8 @@ const std::string kScript = std::string(SOLSPACE_SOURCE_DIR) + "/tests/hostile/d
 
 // A problem on the test simulator (sim.sh MODE), in `dir`, with an optional workflow.
 std::string command_problem(const std::string& mode, const std::string& workflow = "", const std::string& extra = "") {
-  return fmt::format(R"toml([problem]
-name = "hostile"
-[model]
-type = "command"
-command = "{} {} {{input}} {{output}}"
-scratch = "scratch"
-{}
-[[variable]]
-name = "x"
-lower = 0.0
-upper = 1.0
-reference = 0.5
-[[variable]]
-name = "w"
-lower = 0.0
-upper = 1.0
-reference = 0.5
-[[qoi]]
-name = "y"
-[[qoi]]
-name = "z"
-[[requirement]]
-qoi = "y"
-max = 1.5
-{}
-)toml",
-                     kScript, mode, extra, workflow);
+  return test::command_problem_toml("hostile", fmt::format("{} {} {{input}} {{output}}", kScript, mode), "scratch = \"scratch\"\n" + extra,
+                                    workflow);
 }
 
 const char* kWorkflow = R"toml([workflow]

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "cli.hpp"
+#include "command_problem.hpp"
 #include "solspace/core/files.hpp"
 #include "temp_dir.hpp"
 
@@ -29,32 +30,8 @@ const std::string kScript = std::string(SOLSPACE_SOURCE_DIR) + "/tests/store/dat
 // its growth would make it another model.)
 std::string problem(const fs::path& logdir, double pause, int batch, const std::string& workflow = "") {
   fs::create_directories(logdir);
-  return fmt::format(R"toml([problem]
-name = "store"
-[model]
-type = "command"
-command = "{} {} {} {{input}} {{output}}"
-batch_size = {}
-[[variable]]
-name = "x"
-lower = 0.0
-upper = 1.0
-reference = 0.5
-[[variable]]
-name = "w"
-lower = 0.0
-upper = 1.0
-reference = 0.5
-[[qoi]]
-name = "y"
-[[qoi]]
-name = "z"
-[[requirement]]
-qoi = "y"
-max = 1.5
-{}
-)toml",
-                     kScript, logdir.string(), pause, batch, workflow);
+  return test::command_problem_toml("store", fmt::format("{} {} {} {{input}} {{output}}", kScript, logdir.string(), pause),
+                                    fmt::format("batch_size = {}", batch), workflow);
 }
 
 std::size_t lines(const fs::path& file) {
