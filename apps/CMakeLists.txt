@@ -13,6 +13,7 @@ target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nloh
   solspace::mbs_model
   solspace::surrogate
   solspace::box
+  solspace::frugal
   solspace::problem
   solspace::component
   solspace::report

@@ -1,4 +1,4 @@
-// solspace box PROBLEM.toml [--mode certified|probabilistic] [--seed S] [--budget EVALS]
+// solspace box PROBLEM.toml [--mode certified|probabilistic|frugal] [--seed S] [--budget EVALS]
 //              [--samples-per-iteration N] [--target-purity P] [--confidence C] -o BOX.json
 #include <unistd.h>
 
@@ -13,6 +13,7 @@
 #include "solspace/box/optimizer.hpp"
 #include "solspace/box/outputs.hpp"
 #include "solspace/box/retained.hpp"
+#include "solspace/frugal/frugal_box.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"
 
@@ -91,7 +92,7 @@ int run_box(const BoxCliOptions& o) {
                  to_string(it.phase), it.volume_fraction, it.evaluations, s);
     };
   }
-  const BoxResult r = BoxOptimizer(p, ev, bo).run(start_box);
+  const BoxResult r = compute_box(p, ev, bo, start_box);
   if (!o.quiet && tty && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(1)) fmt::print(stderr, "\n");
 
   BoxOutputs out;
@@ -110,7 +111,7 @@ int run_box(const BoxCliOptions& o) {
                  "({} good of {} design-space samples; {} extra evaluations)\n",
                  100.0 * retained->share, retained->space_good, retained->space_samples, retained->evaluations);
   }
-  if (r.mode == BoxMode::certified && !r.certified)
+  if (certifies(r.mode) && !r.certified)
     fmt::print("WARNING: the box is NOT certified: {}\n", r.message);
   else if (!r.converged)
     fmt::print("WARNING: {}\n", r.message);
@@ -122,10 +123,19 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabi
                   [](CLI::App& sub) {
   auto o = std::make_shared<BoxCliOptions>();
   sub.add_option("PROBLEM", o->problem, "problem file (TOML)")->required();
-  sub.add_option("--mode", o->mode, "certified (a worst-case search finds no bad design) or probabilistic (purity statement only)")
+  sub.add_option("--mode", o->mode,
+                 "certified (a worst-case search finds no bad design), probabilistic (purity statement only), or frugal "
+                 "(for expensive models: GPs choose the true evaluations; the statements of certified mode, on the true model)")
       ->default_str(o->mode);
+  add_count_option(sub, "--frugal-batch", o->box.frugal.batch,
+                   "frugal mode: true evaluations per round, e.g. the workers (default: variables + 1)", 1);
+  sub.add_option("--frugal-kappa", o->box.frugal.kappa,
+                 "frugal mode: the GPs' box is certified on the margins' mean - kappa x sd")
+      ->default_str(fmt::format("{}", o->box.frugal.kappa));
+  add_count_option(sub, "--frugal-initial", o->box.frugal.initial_designs,
+                   "frugal mode: the first space-filling sample (default: 4 x (variables + 1))", 2);
   sub.add_option("--seed", o->box.seed, "random seed")->default_str(fmt::format("{}", o->box.seed));
-  add_count_option(sub, "--budget", o->box.max_evaluations, "evaluation budget (default: 3000 + 1000 x variables)", 1);
+  add_count_option(sub, "--budget", o->box.max_evaluations, "evaluation budget (default: 3000 + 1000 x variables; frugal: 1000 + 100 x variables)", 1);
   add_count_option(sub, "--samples-per-iteration", o->box.samples_per_iteration,
                    "designs sampled per iteration (default: max(100, 10 x variables))", 1);
   sub.add_option("--target-purity", o->box.target_purity, "target good fraction a_target of the purity statement")

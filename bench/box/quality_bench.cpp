@@ -1,7 +1,8 @@
 // The quality of the boxes on the analytic benchmarks and the crash problem,
 // per problem, mode and algorithm variant, over five seeds: edge ratio
 // (volume / optimal volume)^(1/d), verified purity (100 000 fresh Monte Carlo
-// samples), evaluations and wall time per box (one thread). The variants
+// samples), evaluations and wall time per box (one thread); the frugal mode
+// counts true evaluations. The variants
 // switch single improvements off, to measure what each buys.
 //
 //   build/bench/box_quality_bench --benchmark_counters_tabular=true
@@ -15,6 +16,7 @@
 #include "analytic.hpp"
 #include "solspace/box/optimizer.hpp"
 #include "solspace/box/verify.hpp"
+#include "solspace/frugal/frugal_box.hpp"
 #include "solspace/problem/load.hpp"
 
 using namespace solspace;
@@ -60,7 +62,7 @@ void Quality(benchmark::State& st, std::string problem, BoxMode mode, const Vari
       o.seed = static_cast<std::uint64_t>(seed);
       variant->apply(o);
       const auto t0 = std::chrono::steady_clock::now();
-      const BoxResult r = optimize_box(lp.problem, ev, o);
+      const BoxResult r = compute_box(lp.problem, ev, o);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       VerifyOptions v;
       v.samples = 100000;
@@ -91,9 +93,10 @@ void Quality(benchmark::State& st, std::string problem, BoxMode mode, const Vari
 
 const bool registered = [] {
   for (const char* p : {"crash2d", "linear-2d", "ball-2d", "linear-10d", "ball-10d", "linear-30d", "ball-30d"})
-    for (BoxMode mode : {BoxMode::certified, BoxMode::probabilistic})
+    for (BoxMode mode : {BoxMode::certified, BoxMode::probabilistic, BoxMode::frugal})
       for (const Variant& v : kVariants) {
         const std::string name = std::string(v.name);
+        if (mode == BoxMode::frugal && name != "default") continue;
         if (mode == BoxMode::probabilistic && (name == "no-slope-trim" || name == "no-refine" || name == "no-quick-search")) continue;
         benchmark::RegisterBenchmark((std::string(p) + "/" + std::string(to_string(mode)) + "/" + name).c_str(), Quality,
                                      std::string(p), mode, &v)

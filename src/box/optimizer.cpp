@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <boost/math/special_functions/erf.hpp>
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include "solspace/box/growth.hpp"
 #include "solspace/box/rebalance.hpp"
 #include "solspace/box/trim.hpp"
+#include "solspace/core/clock.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/sampling/sampling.hpp"
 
@@ -29,7 +31,6 @@ std::string_view to_string(BoxPhase p) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Seed streams, so that every random step draws from its own sequence.
 constexpr std::uint64_t kStartStream = 1;
@@ -439,6 +440,12 @@ bool Run::certify(BoxPhase phase) {
 // worst moved point (which becomes a critical point) and tested again.
 // Returns false when the candidate had to be given up.
 bool Run::precheck(Box& candidate) {
+  // Every evaluation here (the batch and the slopes of new critical points) counts for the refinement.
+  struct Count {
+    Run& run;
+    std::size_t e0;
+    ~Count() { run.result_.phases.refine.evaluations += run.used() - e0; }
+  } count{*this, used()};
   for (int attempt = 0; attempt < 4; ++attempt) {
     if (critical_.empty() || left() < critical_.size() + dims_) return true;
     Matrix x(static_cast<Eigen::Index>(critical_.size()), static_cast<Eigen::Index>(dims_));
@@ -451,7 +458,6 @@ bool Run::precheck(Box& candidate) {
         x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = std::clamp(v, candidate.lower(i), candidate.upper(i));
       }
     const std::size_t first = evaluate_into(problem_, evaluator_, x, archive_);
-    result_.phases.refine.evaluations += static_cast<std::size_t>(x.rows());
     std::size_t worst = first;
     for (std::size_t i = first; i < archive_.size(); ++i)
       if (archive_.worst_margin(i) < archive_.worst_margin(worst)) worst = i;
@@ -588,6 +594,8 @@ BoxResult Run::finish() {
 BoxOptimizer::BoxOptimizer(const Problem& problem, Evaluator& evaluator, BoxOptions options)
     : problem_(problem), evaluator_(evaluator), options_(std::move(options)) {
   if (const auto e = options_.Validate(problem)) throw InputError("box options: " + e->text());
+  if (options_.mode == BoxMode::frugal)
+    throw std::invalid_argument("BoxOptimizer: a frugal box comes from frugal_box() or compute_box() (solspace/frugal/frugal_box.hpp)");
 }
 
 BoxResult BoxOptimizer::run(const std::optional<Box>& start_box) {

@@ -10,7 +10,8 @@
 namespace solspace {
 namespace {
 
-constexpr EnumName<BoxMode> kModes[] = {{BoxMode::certified, "certified"}, {BoxMode::probabilistic, "probabilistic"}};
+constexpr EnumName<BoxMode> kModes[] = {
+    {BoxMode::certified, "certified"}, {BoxMode::probabilistic, "probabilistic"}, {BoxMode::frugal, "frugal"}};
 constexpr EnumName<TrimMethod> kTrims[] = {{TrimMethod::best, "best"},
                                         {TrimMethod::greedy, "greedy"},
                                         {TrimMethod::centre_first, "centre-first"},
@@ -92,7 +93,8 @@ std::optional<OptionError> validate_variables(const BoxOptions& o, const Problem
 std::optional<OptionError> validate_box(const BoxOptions& o, const Problem* p) {
   if (auto e = validate_settings(o)) return e;
   if (auto e = validate_variables(o, p)) return e;
-  return o.worst_case.Validate();
+  if (auto e = o.worst_case.Validate()) return e;
+  return o.frugal.Validate();
 }
 
 }  // namespace
@@ -112,6 +114,16 @@ std::optional<OptionError> WorstCaseOptions::Validate() const {
 }
 
 bool WorstCaseOptions::IsValid(std::string* why) const { return valid(Validate(), why); }
+
+std::optional<OptionError> FrugalOptions::Validate() const {
+  if (initial_designs != 0 && initial_designs < 2) return error("frugal.initial_designs", "must be 0 (automatic) or at least 2");
+  if (max_rounds < 1) return error("frugal.max_rounds", "must be at least 1");
+  if (!(kappa >= 0.0 && kappa <= 10.0)) return error("frugal.kappa", fmt::format("must lie in [0, 10], not {}", kappa));
+  if (!(stable_change > 0.0 && stable_change < 1.0)) return error("frugal.stable_change", "must lie in (0, 1)");
+  if (stable_rounds < 1) return error("frugal.stable_rounds", "must be at least 1");
+  if (gp_points != 0 && gp_points < 10) return error("frugal.gp_points", "must be 0 (automatic) or at least 10");
+  return std::nullopt;
+}
 
 std::optional<OptionError> BoxOptions::Validate() const { return validate_box(*this, nullptr); }
 std::optional<OptionError> BoxOptions::Validate(const Problem& problem) const { return validate_box(*this, &problem); }
@@ -145,6 +157,9 @@ std::size_t BoxOptions::samples_for(std::size_t d) const {
   return samples_per_iteration ? samples_per_iteration : std::max<std::size_t>(100, 10 * d);
 }
 
-std::size_t BoxOptions::budget_for(std::size_t d) const { return max_evaluations ? max_evaluations : 3000 + 1000 * d; }
+std::size_t BoxOptions::budget_for(std::size_t d) const {
+  if (max_evaluations) return max_evaluations;
+  return mode == BoxMode::frugal ? 1000 + 100 * d : 3000 + 1000 * d;
+}
 
 }  // namespace solspace

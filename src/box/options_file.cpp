@@ -33,11 +33,32 @@ std::map<std::string, double> fixed_variables(const TomlReader& s, const Problem
   return out;
 }
 
+// The [box] frugal = { ... } table (the frugal mode's settings).
+FrugalOptions frugal_options(const TomlReader& s) {
+  FrugalOptions f;
+  const toml::table* t = s.optional_table("frugal");
+  if (!t) {
+    if (s.has("frugal")) s.fail("frugal", "expected a table, e.g. { batch = 20, kappa = 2 }");
+    return f;
+  }
+  const TomlReader r(*t, s.file(), s.context() + " frugal");
+  r.reject_unknown_keys({"initial_designs", "batch", "max_rounds", "kappa", "stable_change", "stable_rounds", "gp_points"});
+  f.initial_designs = r.count("initial_designs", f.initial_designs, 0, kMaxDesignCount);
+  f.batch = r.count("batch", f.batch, 0, kMaxDesignCount);
+  f.max_rounds = r.count("max_rounds", f.max_rounds, 1, 100000);
+  f.kappa = r.number_or("kappa", f.kappa);
+  f.stable_change = r.number_or("stable_change", f.stable_change);
+  f.stable_rounds = r.count("stable_rounds", f.stable_rounds, 1, 1000);
+  f.gp_points = r.count("gp_points", f.gp_points, 0, kMaxDesignCount);
+  if (const auto e = f.Validate()) r.fail(e->key.substr(e->key.find('.') + 1), e->message);
+  return f;
+}
+
 }  // namespace
 
 const std::vector<std::string>& box_option_keys() {
   static const std::vector<std::string> keys = {"mode",       "budget", "samples_per_iteration", "target_purity", "confidence",
-                                                "trim",       "fix",    "min_width",             "weight"};
+                                                "trim",       "fix",    "min_width",             "weight",        "frugal"};
   return keys;
 }
 
@@ -52,6 +73,7 @@ BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
   o.fixed = fixed_variables(s, p);
   o.min_widths = variable_table(s, "min_width");
   o.weights = variable_table(s, "weight");
+  o.frugal = frugal_options(s);
   fail_at_key(s, o.Validate(p));
   return o;
 }

@@ -84,6 +84,22 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
                     {"reference_good", r.start.reference_good},
                     {"reference_violations", r.start.reference_violations},
                     {"evaluations", r.start.evaluations}};
+  // Per phase; in frugal mode true-model evaluations only (the GPs' are in
+  // "frugal"). No times: the file is the same on every run of a seed.
+  auto phase = [](const BoxResult::Phase& ph) { return json{{"iterations", ph.iterations}, {"evaluations", ph.evaluations}}; };
+  j["phases"] = json{{"start", phase(r.phases.start)},         {"explore", phase(r.phases.explore)},
+                     {"consolidate", phase(r.phases.consolidate)}, {"certify", phase(r.phases.certify)},
+                     {"refine", phase(r.phases.refine)},       {"statement", phase(r.phases.statement)}};
+  if (r.frugal)
+    j["frugal"] = json{{"rounds", r.frugal->rounds},
+                       {"initial_evaluations", r.frugal->initial},
+                       {"acquired_evaluations", r.frugal->acquisitions},
+                       {"worst_case_evaluations", r.phases.certify.evaluations},
+                       {"statement_evaluations", r.phases.statement.evaluations},
+                       {"gp_points", r.frugal->gp_points},
+                       {"surrogate_evaluations", r.frugal->surrogate_evaluations},
+                       {"stopped", r.frugal->stopped},
+                       {"kappa", o.frugal.kappa}};
   j["history"] = json::array();
   for (const auto& h : r.history)
     j["history"].push_back(json{{"iteration", h.iteration},

@@ -33,7 +33,7 @@ std::string worst_text(const BoxResult& s) {
 
 std::string BoxResult::BriefReport() const {
   std::string status;
-  if (mode == BoxMode::certified) status = certified ? "certified" : "NOT certified";
+  if (certifies(mode)) status = certified ? "certified" : "NOT certified";
   else status = converged ? "purity statement holds" : "purity statement NOT met";
   return fmt::format("solspace box ({}): {}; volume fraction {:.4g}; {} evaluations in {:.3g} s; {}", to_string(mode),
                      status, volume_fraction, evaluations, seconds, purity_text(purity));
@@ -43,7 +43,7 @@ std::string BoxResult::FullReport() const {
   std::string out = fmt::format("Solution box: {}\n", problem);
   out += fmt::format("  mode                   {}\n", to_string(mode));
   out += fmt::format("  start                  {} ({})\n", start.method, start.detail);
-  out += fmt::format("  {:<12} {:>10} {:>12} {:>10}\n", "phase", "iterations", "evaluations", "seconds");
+  out += fmt::format("  {:<12} {:>10} {:>12} {:>10}\n", "phase", "iterations", frugal ? "true evals" : "evaluations", "seconds");
   auto row = [&](const char* name, const Phase& p) {
     if (p.iterations == 0 && p.evaluations == 0) return;
     out += fmt::format("  {:<12} {:>10} {:>12} {:>10.3f}\n", name, p.iterations, p.evaluations, p.seconds);
@@ -70,7 +70,12 @@ std::string BoxResult::FullReport() const {
                      free ? std::exp(log_edge / static_cast<double>(free)) : 0.0);
   out += fmt::format("  purity                 {}\n", purity_text(purity));
   out += fmt::format("  worst case             {}\n", worst_text(*this));
-  if (mode == BoxMode::certified)
+  if (frugal)
+    out += fmt::format("  frugal                 {} rounds; true evaluations: {} first sample, {} chosen by the GPs; "
+                       "{} GP predictions ({} training points) in {:.3g} s; the rounds ended at {}\n",
+                       frugal->rounds, frugal->initial, frugal->acquisitions, frugal->surrogate_evaluations, frugal->gp_points,
+                       frugal->surrogate_seconds, frugal->stopped);
+  if (certifies(mode))
     out += fmt::format("  status                 {}\n", certified ? (converged ? "certified, converged" : "certified; " + message)
                                                                   : "NOT certified: " + message);
   else

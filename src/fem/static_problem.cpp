@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "element.hpp"
+#include "solspace/core/clock.hpp"
 #include "solspace/core/enum_names.hpp"
 #include "solspace/fem/error.hpp"
 
@@ -46,7 +47,6 @@ namespace {
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Triplet = Eigen::Triplet<double, int>;
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // A nodal degree of freedom expressed in the unknowns: u = constant + sum coef * q[index].
 struct Term {

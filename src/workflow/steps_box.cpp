@@ -17,6 +17,7 @@
 #include "solspace/box/options_file.hpp"
 #include "solspace/box/outputs.hpp"
 #include "solspace/box/verify.hpp"
+#include "solspace/frugal/frugal_box.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/json.hpp"
@@ -154,7 +155,7 @@ StepResult run_box(StepContext& ctx) {
     ctx.log(fmt::format("  iteration {} ({}): volume fraction {:.4g}; {} of at most {} evaluations, up to about {:.0f} s left",
                         it.iteration, to_string(it.phase), it.volume_fraction, it.evaluations, budget, eta));
   };
-  const BoxResult r = BoxOptimizer(p, ev, bo).run(start);
+  const BoxResult r = compute_box(p, ev, bo, start);
   if (!r.start.found)  // no box to write: later steps would build on a zero-width box at a bad design
     throw RuntimeError(fmt::format("no solution box: {} ({})", r.message, r.start.detail));
 
@@ -181,7 +182,7 @@ StepResult run_box(StepContext& ctx) {
   ctx.log(fmt::format("  {} box on the {}: volume fraction {:.4g}, {} evaluations; sampled purity >= {:.4f} at {:g} %{}",
                       to_string(r.mode), on, r.volume_fraction, r.evaluations, r.purity.lower_bound,
                       100.0 * r.purity.confidence,
-                      r.mode == BoxMode::certified ? (r.certified ? "; certified" : "; NOT certified: " + r.message) : ""));
+                      certifies(r.mode) ? (r.certified ? "; certified" : "; NOT certified: " + r.message) : ""));
   for (const auto& c : component_requirements(p, r.box))
     ctx.log(fmt::format("    {:<8} [{:.5g}, {:.5g}] {} ({:.1f} % of range)", c.variable, c.lower, c.upper, c.unit, c.width_percent));
   return result;

@@ -77,6 +77,13 @@ try {
     for (const p of mine) check(p.traces.reduce((a, t) => a + t.n, 0) === rows, `${p.id}: ${rows} points`);
   }
 
+  // The box statement gives the evaluations of each phase, as the box file counts them.
+  const boxJson = JSON.parse(readFileSync(join(outdir, boxStep.folder, "box.json"), "utf8"));
+  const statementText = await page.evaluate(() => [...document.querySelectorAll("#box .statement")].map(e => e.textContent).join(" "));
+  const statementEvals = boxJson.phases.statement.evaluations.toLocaleString("en");
+  check(statementText.includes("per phase:") && statementText.includes(`fresh statement sample ${statementEvals}`),
+        `the box statement gives the evaluations per phase (statement ${statementEvals}): "${statementText.slice(0, 240)}"`);
+
   // Hover over the first good design of the first projection and read its values.
   const target = await page.evaluate(() => {
     const gd = document.querySelector(".plot[id^='projection-']");

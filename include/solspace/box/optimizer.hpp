@@ -55,6 +55,19 @@ struct BoxResult {
   struct Phases {
     Phase start, explore, consolidate, certify, refine, statement;
   };
+  // Frugal mode: where the true-model evaluations went, and what the GPs cost.
+  // The phases above count true evaluations only: start, explore (the first
+  // sample and the rounds' acquisitions), certify (the true worst-case
+  // searches) and statement.
+  struct Frugal {
+    std::size_t rounds = 0;
+    std::size_t initial = 0;       // the first space-filling sample
+    std::size_t acquisitions = 0;  // chosen by the GPs in the rounds
+    std::size_t gp_points = 0;     // training points of the last fit
+    std::size_t surrogate_evaluations = 0;  // GP predictions of the rounds' box runs
+    double surrogate_seconds = 0.0;         // fitting the GPs and computing their boxes
+    std::string stopped;           // why the rounds ended
+  };
 
   std::string problem;                       // the problem's name
   std::vector<std::string> requirement_ids;  // in the problem's order, for the reports
@@ -70,6 +83,7 @@ struct BoxResult {
   StartResult start;
   std::vector<BoxIteration> history;
   Phases phases;
+  std::optional<Frugal> frugal;  // frugal mode only
   std::size_t sample_trims = 0;      // trims against bad samples
   std::size_t rollbacks = 0;         // exploration iterations undone after an overshoot
   std::size_t violation_trims = 0;   // trims against violations the worst-case search found
@@ -78,7 +92,7 @@ struct BoxResult {
   std::size_t budget = 0;
   std::size_t samples_per_iteration = 0;
   double seconds = 0.0;
-  // certified: the final worst-case search found no violation; converged:
+  // certified: the final worst-case search (on the true model) found no violation; converged:
   // the run reached its statement within the budget.
   bool certified = false;
   bool converged = false;

@@ -33,8 +33,12 @@ struct OptionError {
 enum class BoxMode {
   certified,      // "certified": after the purity statement, a worst-case search finds no bad design in the box
   probabilistic,  // "probabilistic": stops after the purity statement
+  frugal,         // "frugal": for expensive models; a GP decides where the true model is evaluated, and the
+                  // certified mode's two statements are then made on the true model (frugal/frugal_box.hpp)
 };
 std::string_view to_string(BoxMode m);
+// The modes whose box a worst-case search certifies (certified and frugal).
+inline bool certifies(BoxMode m) { return m != BoxMode::probabilistic; }
 std::optional<BoxMode> box_mode_from_string(std::string_view name);
 std::vector<std::string> box_mode_names();
 
@@ -79,6 +83,30 @@ struct WorstCaseOptions {
   bool IsValid(std::string* why = nullptr) const;
 };
 
+// The frugal mode (BoxMode::frugal): Gaussian processes of the requirement
+// margins, fitted to the true evaluations, stand in for the model while the
+// box grows and is trimmed; true evaluations go where they decide something.
+// docs/solution-boxes.md ("Frugal mode") explains every option.
+struct FrugalOptions {
+  std::size_t initial_designs = 0;  // the first true sample; 0: 4 (d + 1)
+  // True evaluations per round; 0: d + 1. Set it to the number of workers
+  // (threads or MPI ranks) an evaluation round can keep busy; the default does
+  // not depend on them, so that the box does not either.
+  std::size_t batch = 0;
+  std::size_t max_rounds = 60;
+  // The GPs' box is certified on the pessimistic margin mean - kappa x sd.
+  double kappa = 1.0;
+  // The rounds end when the box's geometric-mean edge has changed by less than
+  // this (relative) for stable_rounds rounds in a row, every true evaluation
+  // inside the box of those rounds being good.
+  double stable_change = 0.003;
+  std::size_t stable_rounds = 3;
+  // Training points of the GPs: the true evaluations nearest the box (0: 400).
+  std::size_t gp_points = 0;
+
+  std::optional<OptionError> Validate() const;  // keys are prefixed "frugal."
+};
+
 struct BoxIteration;
 
 struct BoxOptions {
@@ -87,7 +115,8 @@ struct BoxOptions {
 
   // Designs sampled per iteration; 0: max(100, 10 d).
   std::size_t samples_per_iteration = 0;
-  // The evaluation budget of the whole run (start search, phases, certification); 0: 3000 + 1000 d.
+  // The evaluation budget of the whole run (start search, phases, certification); 0: 3000 + 1000 d
+  // (frugal mode: 1000 + 100 d true evaluations).
   std::size_t max_evaluations = 0;
   // Exploration ends when it has used this share of the budget at the latest.
   double exploration_share = 0.6;
@@ -147,6 +176,7 @@ struct BoxOptions {
   bool refine = true;
   double refine_share = 0.5;  // of the budget left after certification (less the statement's sample), at most
   WorstCaseOptions worst_case;
+  FrugalOptions frugal;
 
   // Called after every iteration (for progress output); may be empty.
   std::function<void(const BoxIteration&)> on_iteration;

@@ -320,7 +320,8 @@
   function boxStatement(b, title) {
     const p = b.purity || {};
     const w = b.worst_case || {};
-    const ok = !w.violates && (b.mode !== "certified" || b.certified);
+    const certifying = b.mode === "certified" || b.mode === "frugal";
+    const ok = !w.violates && (!certifying || b.certified);
     const lines = [el("b", {}, title + ": "),
       `mode ${b.mode}, ${(b.evaluations || 0).toLocaleString("en")} evaluations; volume fraction ${num(b.volume_fraction, 3)} of the design space. `,
       p.samples !== undefined ? `Sampled purity: ${p.good} of ${p.samples} fresh samples good; P(purity ≥ ${p.target}) at ${pct(p.confidence, 0)} confidence: lower bound ${num(p.lower_bound, 4)}. ` : "",
@@ -328,7 +329,16 @@
         `Worst-case search (${w.evaluations} evaluations) found no violation.`) : ""];
     const rs = b.retained_solution_space;
     if (rs && rs.share !== null && rs.share !== undefined) lines.push(` Retained solution space: ${pct(rs.share)} of the good designs of the design space lie in the box.`);
-    if (b.mode === "certified") lines.push(b.certified ? " Certified." : ` NOT certified: ${b.message}`);
+    if (certifying) lines.push(b.certified ? " Certified." : ` NOT certified: ${b.message}`);
+    const ph = b.phases;
+    if (ph) {
+      const f = b.frugal;
+      const named = [["start", "start"], ["explore", f ? "first sample and GP-chosen rounds" : "exploration"], ["consolidate", "consolidation"],
+        ["certify", "worst-case search"], ["refine", "refinement"], ["statement", "fresh statement sample"]];
+      const parts = named.filter(([k]) => ph[k] && ph[k].evaluations > 0).map(([k, label]) => `${label} ${ph[k].evaluations.toLocaleString("en")}`);
+      lines.push(` ${f ? "True-model evaluations" : "Evaluations"} per phase: ${parts.join(", ")}.`);
+      if (f) lines.push(` Frugal mode: ${f.rounds} rounds of Gaussian processes (${f.gp_points} training points, ${f.surrogate_evaluations.toLocaleString("en")} GP predictions) chose where to evaluate; both statements rest on true evaluations.`);
+    }
     if (b.computed_on && b.computed_on !== "model") lines.push(` Computed on the ${b.computed_on}; see its verification on the model below.`);
     return el("div", { class: "statement " + (ok ? "good" : "bad") }, ...lines);
   }
