@@ -152,5 +152,31 @@ TEST(FrugalBox, BadFrugalSettingsNameTheKey) {
   EXPECT_EQ(o.Validate()->key, "frugal.stable_rounds");
 }
 
+TEST(FrugalBox, AWorkflowStepComputesAndVerifiesAFrugalBox) {
+  // The crash problem with a workflow of a frugal box step and its verification.
+  std::ifstream in(example("crash2d"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = text.substr(0, text.find("[workflow]"));
+  text += "[workflow]\nseed = 3\n\n[[workflow.step]]\nkind = \"box\"\nmode = \"frugal\"\nspace_samples = 0\n"
+          "frugal = { batch = 4 }\n\n[[workflow.step]]\nkind = \"verify\"\nsamples = 5000\n";
+  const TempDir dir;
+  const std::string problem = dir.write("problem.toml", text).string();
+  const std::string out = (dir / "out").string();
+  const CliResult c = run_cli({"run", problem, "-o", out, "--threads", "1"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  std::ifstream box_in(out + "/01-box/box.json");
+  ASSERT_TRUE(box_in) << "no 01-box/box.json";
+  const auto box = nlohmann::json::parse(box_in);
+  EXPECT_EQ(box["mode"], "frugal");
+  EXPECT_TRUE(box["certified"].get<bool>());
+  // batch = 4: every round evaluates at most 4 designs.
+  for (const auto& h : box["history"]) EXPECT_LE(h["samples"].get<std::size_t>(), 4U);
+  std::ifstream verify_in(out + "/02-verify/verify.json");
+  ASSERT_TRUE(verify_in) << "no 02-verify/verify.json";
+  const auto verify = nlohmann::json::parse(verify_in);
+  EXPECT_FALSE(verify["violates"].get<bool>());
+  EXPECT_EQ(verify["good"], verify["samples"]);
+}
+
 }  // namespace
 }  // namespace solspace
