@@ -11,6 +11,7 @@
 
 #include "solspace/box/growth.hpp"
 #include "solspace/box/rebalance.hpp"
+#include "solspace/box/run_base.hpp"
 #include "solspace/box/trim.hpp"
 #include "solspace/core/clock.hpp"
 #include "solspace/core/error.hpp"
@@ -40,25 +41,14 @@ constexpr std::uint64_t kStatementStream = 2'000'000;
 constexpr std::uint64_t kSearchStream = 3'000'000;
 
 // One run of the optimiser: the state shared by its phases.
-class Run {
+class Run : BoxRunBase {
  public:
-  Run(const Problem& problem, Evaluator& evaluator, const BoxOptions& options)
-      : problem_(problem),
-        evaluator_(evaluator),
-        options_(options),
-        dims_(problem.dims()),
-        archive_(problem.dims(), problem.requirements.size()),
-        evaluations_before_(evaluator.evaluations()) {
-    space_ = problem.design_space();
+  Run(const Problem& problem, Evaluator& evaluator, const BoxOptions& options) : BoxRunBase(problem, evaluator, options) {
     trim_settings_.method = options.trim;
     trim_settings_.weights.assign(dims_, 1.0);
     trim_settings_.min_widths.assign(dims_, 0.0);
     trim_settings_.frozen.assign(dims_, false);
-    for (const auto& [name, v] : options.fixed) {
-      const std::size_t i = *problem.variable_index(name);
-      space_.set(i, v, v);
-      trim_settings_.frozen[i] = true;
-    }
+    for (const auto& [name, v] : options.fixed) trim_settings_.frozen[*problem.variable_index(name)] = true;
     for (const auto& [name, w] : options.min_widths) trim_settings_.min_widths[*problem.variable_index(name)] = w;
     for (const auto& [name, w] : options.weights) trim_settings_.weights[*problem.variable_index(name)] = w;
     batch_ = options.samples_for(dims_);
@@ -70,7 +60,6 @@ class Run {
   BoxResult run(const std::optional<Box>& start_box);
 
  private:
-  std::size_t used() const { return evaluator_.evaluations() - evaluations_before_; }
   // Evaluations the current phase may still use; `held_back_` keeps the
   // refinement's searches from eating the final statement's sample.
   std::size_t left() const { return budget_ > used() + held_back_ ? budget_ - used() - held_back_ : 0; }
@@ -163,13 +152,6 @@ class Run {
   void pool_statement();
   BoxResult finish();
 
-  const Problem& problem_;
-  Evaluator& evaluator_;
-  const BoxOptions& options_;
-  std::size_t dims_;             // the problem's variables
-  DesignArchive archive_;        // every design this run evaluated, with its margins
-  std::size_t evaluations_before_;  // the evaluator's count when the run began (see used())
-  Box space_;  // the design space with fixed variables collapsed
   TrimSettings trim_settings_;   // fixed variables, minimum widths and weights by index
   std::size_t batch_ = 0;        // designs sampled per iteration
   std::size_t budget_ = 0;       // evaluations the run may use
@@ -186,18 +168,13 @@ class Run {
   // linear model the refinement rebalances the box with.
   std::vector<CriticalPoint> critical_;
   BoxResult result_;  // filled as the phases go; finish() completes it
-  Clock::time_point started_ = Clock::now();
 };
 
 
 bool Run::start(const std::optional<Box>& start_box) {
   const auto t = Clock::now();
   if (start_box) {
-    if (start_box->dims() != dims_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box->dims(), dims_));
-    box_ = start_box->intersection(space_);
-    for (std::size_t i = 0; i < dims_; ++i)
-      if (trim_settings_.is_frozen(i)) box_.set(i, space_.lower(i), space_.upper(i));
-    if (!box_.is_valid()) throw InputError("start box: it does not overlap the design space");
+    box_ = clip_start_box(*start_box);
     result_.start.design = box_.center();
     result_.start.found = true;
     result_.start.method = "start box";
@@ -577,15 +554,7 @@ BoxResult Run::run(const std::optional<Box>& start_box) {
 }
 
 BoxResult Run::finish() {
-  result_.problem = problem_.name;
-  for (const auto& q : problem_.requirements) result_.requirement_ids.push_back(q.id);
-  result_.box = box_.dims() ? box_ : space_;
-  result_.design_space = problem_.design_space();
-  result_.volume_fraction = volume_fraction(result_.box);
-  result_.evaluations = used();
-  result_.budget = budget_;
-  result_.samples_per_iteration = batch_;
-  result_.seconds = seconds_since(started_);
+  complete(result_, box_, budget_, batch_);
   return std::move(result_);
 }
 

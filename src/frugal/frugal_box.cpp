@@ -10,6 +10,7 @@
 
 #include "solspace/box/archive.hpp"
 #include "solspace/box/purity.hpp"
+#include "solspace/box/run_base.hpp"
 #include "solspace/box/start.hpp"
 #include "solspace/box/worst_case.hpp"
 #include "solspace/core/clock.hpp"
@@ -40,17 +41,9 @@ constexpr double kPoolMargin = 0.15;
 // The start's neighbourhood in the first sample: this share of each range on each side.
 constexpr double kStartNeighbourhood = 0.1;
 
-class FrugalRun {
+class FrugalRun : BoxRunBase {
  public:
-  FrugalRun(const Problem& problem, Evaluator& evaluator, const BoxOptions& options)
-      : problem_(problem),
-        evaluator_(evaluator),
-        options_(options),
-        dims_(problem.dims()),
-        archive_(problem.dims(), problem.requirements.size()),
-        evaluations_before_(evaluator.evaluations()) {
-    space_ = problem.design_space();
-    for (const auto& [name, v] : options.fixed) space_.set(*problem.variable_index(name), v, v);
+  FrugalRun(const Problem& problem, Evaluator& evaluator, const BoxOptions& options) : BoxRunBase(problem, evaluator, options) {
     for (std::size_t i = 0; i < dims_; ++i) free_dims_ += space_.width(i) > 0.0;
     budget_ = options.budget_for(dims_);
     const FrugalOptions& f = options.frugal;
@@ -66,7 +59,6 @@ class FrugalRun {
   BoxResult run(const std::optional<Box>& start_box);
 
  private:
-  std::size_t used() const { return evaluator_.evaluations() - evaluations_before_; }
   std::size_t left() const { return budget_ > used() ? budget_ - used() : 0; }
   double mean_log_edge(const Box& b) const {
     double s = 0.0;
@@ -129,14 +121,7 @@ class FrugalRun {
   bool statement();
   BoxResult finish();
 
-  const Problem& problem_;
-  Evaluator& evaluator_;
-  const BoxOptions& options_;
-  std::size_t dims_;
   std::size_t free_dims_ = 0;
-  DesignArchive archive_;  // every true evaluation of this run
-  std::size_t evaluations_before_;
-  Box space_;              // the design space with fixed variables collapsed
   std::size_t budget_ = 0, batch_ = 0, initial_ = 0, gp_points_ = 0;
   std::vector<double> start_design_;
   bool global_done_ = false;
@@ -145,16 +130,12 @@ class FrugalRun {
   std::size_t hyper_points_ = 0;          // the training points it had
   std::size_t statements_ = 0;            // fresh statement samples drawn
   BoxResult result_;
-  Clock::time_point started_ = Clock::now();
 };
 
 bool FrugalRun::start(const std::optional<Box>& start_box) {
   const auto t = Clock::now();
   if (start_box) {
-    if (start_box->dims() != dims_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box->dims(), dims_));
-    Box b = start_box->intersection(space_);
-    if (!b.is_valid()) throw InputError("start box: it does not overlap the design space");
-    const std::vector<double> c = b.center();
+    const std::vector<double> c = clip_start_box(*start_box).center();
     const std::size_t i = evaluate_into(problem_, evaluator_, Eigen::Map<const Matrix>(c.data(), 1, static_cast<Eigen::Index>(dims_)), archive_);
     result_.start.design = c;
     result_.start.method = "start box";
@@ -463,15 +444,7 @@ BoxResult FrugalRun::run(const std::optional<Box>& start_box) {
 }
 
 BoxResult FrugalRun::finish() {
-  result_.problem = problem_.name;
-  for (const auto& q : problem_.requirements) result_.requirement_ids.push_back(q.id);
-  result_.box = box_.dims() ? box_ : space_;
-  result_.design_space = problem_.design_space();
-  result_.volume_fraction = result_.box.volume_fraction(space_);
-  result_.evaluations = used();
-  result_.budget = budget_;
-  result_.samples_per_iteration = batch_;
-  result_.seconds = seconds_since(started_);
+  complete(result_, box_, budget_, batch_);
   return std::move(result_);
 }
 

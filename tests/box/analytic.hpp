@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "solspace/box/verify.hpp"
 #include "solspace/core/box.hpp"
+#include "solspace/core/problem.hpp"
 #include "solspace/models/evaluator.hpp"
 
 namespace solspace::test {
@@ -15,6 +17,17 @@ inline EvaluatorOptions threads(unsigned n) {
   EvaluatorOptions o;
   o.threads = n;
   return o;
+}
+
+// The good fraction of a fresh Monte Carlo sample of `box` on the model (no search).
+inline double sampled_purity(const Problem& problem, const Model& model, const Box& box, std::size_t n, std::uint64_t seed) {
+  Evaluator ev(model, threads(1));
+  VerifyOptions v;
+  v.samples = n;
+  v.method = SamplingMethod::monte_carlo;
+  v.seed = seed;
+  v.worst_case_search = false;
+  return verify_box(problem, ev, box, v).good_fraction();
 }
 
 inline std::string example(const std::string& name) {

@@ -46,13 +46,7 @@ BoxRun run_box(const std::string& name, BoxMode mode, std::uint64_t seed, unsign
 }
 
 double verified_purity(const BoxRun& r, std::size_t n, std::uint64_t seed) {
-  Evaluator ev(r.lp.model, threads(1));
-  VerifyOptions v;
-  v.samples = n;
-  v.method = SamplingMethod::monte_carlo;
-  v.seed = seed;
-  v.worst_case_search = false;
-  return verify_box(r.lp.problem, ev, r.result.box, v).good_fraction();
+  return sampled_purity(r.lp.problem, r.lp.model, r.result.box, n, seed);
 }
 
 TEST(FrugalBox, Crash2dIsCertifiedOnTheTrueModelWithAFractionOfTheEvaluations) {

@@ -1,0 +1,42 @@
+#include "solspace/box/run_base.hpp"
+
+#include <fmt/format.h>
+
+#include "solspace/core/clock.hpp"
+#include "solspace/core/error.hpp"
+
+namespace solspace {
+
+BoxRunBase::BoxRunBase(const Problem& problem, Evaluator& evaluator, const BoxOptions& options)
+    : problem_(problem),
+      evaluator_(evaluator),
+      options_(options),
+      dims_(problem.dims()),
+      archive_(problem.dims(), problem.requirements.size()),
+      evaluations_before_(evaluator.evaluations()),
+      space_(problem.design_space()) {
+  for (const auto& [name, v] : options.fixed) space_.set(*problem.variable_index(name), v, v);
+}
+
+Box BoxRunBase::clip_start_box(const Box& start_box) const {
+  if (start_box.dims() != dims_) throw InputError(fmt::format("start box: {} variables, the problem has {}", start_box.dims(), dims_));
+  Box b = start_box.intersection(space_);
+  for (std::size_t i = 0; i < dims_; ++i)
+    if (space_.width(i) == 0.0) b.set(i, space_.lower(i), space_.upper(i));
+  if (!b.is_valid()) throw InputError("start box: it does not overlap the design space");
+  return b;
+}
+
+void BoxRunBase::complete(BoxResult& result, const Box& box, std::size_t budget, std::size_t batch) const {
+  result.problem = problem_.name;
+  for (const auto& q : problem_.requirements) result.requirement_ids.push_back(q.id);
+  result.box = box.dims() ? box : space_;
+  result.design_space = problem_.design_space();
+  result.volume_fraction = result.box.volume_fraction(space_);
+  result.evaluations = used();
+  result.budget = budget;
+  result.samples_per_iteration = batch;
+  result.seconds = seconds_since(started_);
+}
+
+}  // namespace solspace
