@@ -31,6 +31,7 @@ struct BoxCliOptions {
   std::vector<std::string> weight;
   std::string start_box;
   std::size_t space_samples = kDefaultSpaceSamples;
+  bool space_samples_given = false;
   unsigned threads = 0;
   std::string table;
   std::string output;
@@ -58,7 +59,9 @@ std::string default_table_path(const std::string& output) {
 BoxOptions box_options(const BoxCliOptions& o, const Problem& p) {
   BoxOptions bo = o.box;
   auto check = [](const std::optional<OptionError>& e) {
-    if (e) throw InputError(flag_for_key(e->key) + ": " + e->message);
+    static const std::map<std::string, std::string> renamed = {
+        {"frugal.batch", "--frugal-batch"}, {"frugal.initial_designs", "--frugal-initial"}, {"frugal.kappa", "--frugal-kappa"}};
+    if (e) throw InputError(flag_for_key(e->key, renamed) + ": " + e->message);
   };
   check(parse_box_mode(o.mode, bo.mode));
   check(parse_trim_method(o.trim, bo.trim));
@@ -98,7 +101,8 @@ int run_box(const BoxCliOptions& o) {
   BoxOutputs out;
   out.box_file = o.output;
   out.requirements_file = o.table.empty() ? default_table_path(o.output) : o.table;
-  out.space_samples = o.space_samples;
+  // A frugal box is for an expensive model: no design-space sample unless asked for.
+  out.space_samples = bo.mode == BoxMode::frugal && !o.space_samples_given ? 0 : o.space_samples;
   const std::optional<RetainedSpace> retained = write_box_outputs(p, ev, r, bo, out).retained;
 
   fmt::print("{}\n", r.FullReport());
@@ -146,8 +150,10 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabi
   sub.add_option("--min-width", o->min_width, "minimum width of a variable's range: VAR=WIDTH (repeatable)");
   sub.add_option("--weight", o->weight, "weight of a variable in the box-size measure: VAR=W (default 1; repeatable)");
   sub.add_option("--start-box", o->start_box, "start the exploration from this box (a box JSON file) instead of a design");
-  add_count_option(sub, "--space-samples", o->space_samples, "design-space samples for the retained solution space (0: skip)", 0)
-      ->default_str(fmt::format("{}", o->space_samples));
+  add_count_option(sub, "--space-samples", o->space_samples,
+                   "design-space samples for the retained solution space (0: skip; frugal mode: 0 unless given)", 0)
+      ->default_str(fmt::format("{}", o->space_samples))
+      ->each([o](const std::string&) { o->space_samples_given = true; });
   sub.add_option("--trim", o->trim, "trimming against bad samples: best|greedy|centre-first|classic")->default_str(o->trim);
   add_threads_option(sub, o->threads);
   add_store_option(sub, o->store);

@@ -44,13 +44,6 @@ constexpr std::uint64_t kSearchStream = 3'000'000;
 class Run : BoxRunBase {
  public:
   Run(const Problem& problem, Evaluator& evaluator, const BoxOptions& options) : BoxRunBase(problem, evaluator, options) {
-    trim_settings_.method = options.trim;
-    trim_settings_.weights.assign(dims_, 1.0);
-    trim_settings_.min_widths.assign(dims_, 0.0);
-    trim_settings_.frozen.assign(dims_, false);
-    for (const auto& [name, v] : options.fixed) trim_settings_.frozen[*problem.variable_index(name)] = true;
-    for (const auto& [name, w] : options.min_widths) trim_settings_.min_widths[*problem.variable_index(name)] = w;
-    for (const auto& [name, w] : options.weights) trim_settings_.weights[*problem.variable_index(name)] = w;
     batch_ = options.samples_for(dims_);
     budget_ = options.budget_for(dims_);
     result_.mode = options.mode;
@@ -152,7 +145,6 @@ class Run : BoxRunBase {
   void pool_statement();
   BoxResult finish();
 
-  TrimSettings trim_settings_;   // fixed variables, minimum widths and weights by index
   std::size_t batch_ = 0;        // designs sampled per iteration
   std::size_t budget_ = 0;       // evaluations the run may use
   Box box_;                      // the current box

@@ -93,6 +93,16 @@ std::optional<OptionError> validate_variables(const BoxOptions& o, const Problem
 std::optional<OptionError> validate_box(const BoxOptions& o, const Problem* p) {
   if (auto e = validate_settings(o)) return e;
   if (auto e = validate_variables(o, p)) return e;
+  if (p && o.mode == BoxMode::frugal) {
+    // The GPs' linear trend needs the free variables + 3 points.
+    const std::size_t need = p->dims() - std::min(p->dims(), o.fixed.size()) + 3;
+    if (o.frugal.initial_designs != 0 && o.frugal.initial_designs < need)
+      return error("frugal.initial_designs", fmt::format("must be 0 (automatic) or at least {} (the free variables + 3), not {}", need,
+                                                         o.frugal.initial_designs));
+    if (o.frugal.gp_points != 0 && o.frugal.gp_points < need)
+      return error("frugal.gp_points", fmt::format("must be 0 (automatic) or at least {} (the free variables + 3), not {}", need,
+                                                   o.frugal.gp_points));
+  }
   if (auto e = o.worst_case.Validate()) return e;
   return o.frugal.Validate();
 }

@@ -15,7 +15,17 @@ BoxRunBase::BoxRunBase(const Problem& problem, Evaluator& evaluator, const BoxOp
       archive_(problem.dims(), problem.requirements.size()),
       evaluations_before_(evaluator.evaluations()),
       space_(problem.design_space()) {
-  for (const auto& [name, v] : options.fixed) space_.set(*problem.variable_index(name), v, v);
+  trim_settings_.method = options.trim;
+  trim_settings_.weights.assign(dims_, 1.0);
+  trim_settings_.min_widths.assign(dims_, 0.0);
+  trim_settings_.frozen.assign(dims_, false);
+  for (const auto& [name, v] : options.fixed) {
+    const std::size_t i = *problem.variable_index(name);
+    space_.set(i, v, v);
+    trim_settings_.frozen[i] = true;
+  }
+  for (const auto& [name, w] : options.min_widths) trim_settings_.min_widths[*problem.variable_index(name)] = w;
+  for (const auto& [name, w] : options.weights) trim_settings_.weights[*problem.variable_index(name)] = w;
 }
 
 Box BoxRunBase::clip_start_box(const Box& start_box) const {

@@ -381,6 +381,16 @@ void local_searches(Search& s, const WorstCaseOptions& options, const std::vecto
 
 }  // namespace
 
+std::size_t worst_case_evaluation_bound(const WorstCaseOptions& options, std::size_t nf) {
+  if (nf == 0) return 1;
+  const bool enumerate = nf < 63 && (std::uint64_t{1} << nf) <= options.max_corners;
+  std::size_t n = enumerate ? (std::size_t{1} << nf) : options.max_corners + nf * (nf + 1);  // corners (and the descent)
+  n += 2 * nf + 1;                                                                          // face centres, centre
+  if (enumerate && nf >= 2 && nf * (std::size_t{1} << (nf - 1)) <= options.max_corners) n += nf * (std::size_t{1} << (nf - 1));
+  const std::size_t local = options.local_evaluations ? options.local_evaluations : 20 * (nf + 1);
+  return n + options.local_starts * local;
+}
+
 WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, const Box& box,
                                 const WorstCaseOptions& options, const DesignArchive* known, DesignArchive* record,
                                 std::size_t budget) {

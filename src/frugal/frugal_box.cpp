@@ -12,6 +12,7 @@
 #include "solspace/box/purity.hpp"
 #include "solspace/box/run_base.hpp"
 #include "solspace/box/start.hpp"
+#include "solspace/box/trim.hpp"
 #include "solspace/box/worst_case.hpp"
 #include "solspace/core/clock.hpp"
 #include "solspace/core/error.hpp"
@@ -24,14 +25,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Seed streams, so that every random step draws from its own sequence.
-constexpr std::uint64_t kStartStream = 1;
-constexpr std::uint64_t kInitialStream = 10;
-constexpr std::uint64_t kRoundStream = 1000;
-constexpr std::uint64_t kPoolStream = 100'000;
-constexpr std::uint64_t kGpStream = 200'000;
-constexpr std::uint64_t kStatementStream = 2'000'000;
-constexpr std::uint64_t kSearchStream = 3'000'000;
+// Seed streams, each use in its own block of a million, so that no two draw
+// from the same sequence.
+constexpr std::uint64_t kStartStream = 1;                  // the fallback start search
+constexpr std::uint64_t kInitialStream = 1'000'000;        // the first sample's two halves
+constexpr std::uint64_t kGuidedStartStream = 2'000'000;    // the GP-guided start: fits and pools
+constexpr std::uint64_t kRoundStream = 4'000'000;          // the GPs' box of each round
+constexpr std::uint64_t kPoolStream = 5'000'000;           // the candidates of each round
+constexpr std::uint64_t kGpStream = 6'000'000;             // the GP fits of each round
+constexpr std::uint64_t kStatementStream = 7'000'000;      // the fresh statement samples
+constexpr std::uint64_t kSearchStream = 8'000'000;         // the true worst-case searches
 
 // Candidates for the U function per round, per variable.
 constexpr std::size_t kPoolPerDimension = 200;
@@ -59,6 +62,7 @@ class FrugalRun : BoxRunBase {
   BoxResult run(const std::optional<Box>& start_box);
 
  private:
+  std::size_t minimum_budget() const;
   std::size_t left() const { return budget_ > used() ? budget_ - used() : 0; }
   double mean_log_edge(const Box& b) const {
     double s = 0.0;
@@ -69,19 +73,14 @@ class FrugalRun : BoxRunBase {
   // The true worst-case search: fewer corners and local searches than the
   // certified mode's, since it starts from every true design known in the
   // box (the GPs' critical designs among them).
-  WorstCaseOptions search_options() {
+  WorstCaseOptions search_settings() const {
     WorstCaseOptions w = options_.worst_case;
     w.max_corners = std::min<std::size_t>(w.max_corners, std::max<std::size_t>(16, 2 * (free_dims_ + 1)));
     w.local_starts = std::min<std::size_t>(w.local_starts, free_dims_ <= 3 ? 1 : 2);
     if (!w.local_evaluations) w.local_evaluations = 5 * (free_dims_ + 1);
-    w.seed = derive_seed(options_.seed, kSearchStream + result_.searches);
-    ++result_.searches;
     return w;
   }
-  std::size_t search_cost() const {
-    const std::size_t corners = std::min<std::size_t>(options_.worst_case.max_corners, std::max<std::size_t>(16, 2 * (free_dims_ + 1)));
-    return corners + 2 * free_dims_ + 2 + (free_dims_ <= 3 ? 1 : 2) * (options_.worst_case.local_evaluations ? options_.worst_case.local_evaluations : 5 * (free_dims_ + 1));
-  }
+  std::size_t search_cost() const { return worst_case_evaluation_bound(search_settings(), free_dims_); }
   std::size_t statement_size() const {
     return samples_for_statement(options_.target_purity, required_probability(options_.confidence, statements_ + 1));
   }
@@ -105,17 +104,22 @@ class FrugalRun : BoxRunBase {
   bool start(const std::optional<Box>& start_box);
   void global_sample();   // the first sample's half over the whole design space
   void initial_sample();  // and its half around the start design
-  std::string classify_violations(std::size_t row) const {
-    std::string out;
-    const auto m = archive_.margins(row);
-    for (std::size_t r = 0; r < m.size(); ++r)
-      if (m[r] < 0.0) out += (out.empty() ? "" : ";") + problem_.requirements[r].qoi;
-    return out;
+  // Until a design is good: batches where the GPs' upper bound of the worst
+  // margin is largest. Returns the archive row of the best good design, or
+  // archive_.size() when none was found within a tenth of the budget.
+  std::size_t gp_guided_start();
+  std::string violated_names(std::size_t row) const;  // the requirements' QoIs a design violates, ';'-separated
+  // The non-failed true designs: the GPs need free variables + 3 of them.
+  std::size_t fit_points() const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < archive_.size(); ++i) n += archive_.design_class(i) != DesignClass::failed;
+    return n;
   }
   // One round: fit, the GPs' box, a batch of true evaluations. Returns true
   // when the batch inside the box was all good.
   bool round();
   BoxResult gp_box(const MarginGps& gps);
+  Box exclude_known_bad(const Box& box) const;
   Matrix acquisitions(const MarginGps& gps, const BoxResult& gp_result);
   bool certify();
   bool statement();
@@ -134,81 +138,54 @@ class FrugalRun : BoxRunBase {
 
 bool FrugalRun::start(const std::optional<Box>& start_box) {
   const auto t = Clock::now();
+  const std::size_t e0 = used();
+  // A start box whose centre is good: the first GPs' box grows from it.
+  // Otherwise the reference; when that is not good, the GPs point the way.
   if (start_box) {
-    const std::vector<double> c = clip_start_box(*start_box).center();
+    const Box b = clip_start_box(*start_box);
+    const std::vector<double> c = b.center();
     const std::size_t i = evaluate_into(problem_, evaluator_, Eigen::Map<const Matrix>(c.data(), 1, static_cast<Eigen::Index>(dims_)), archive_);
-    result_.start.design = c;
-    result_.start.method = "start box";
-    result_.start.found = archive_.good(i);
-    result_.start.worst_margin = archive_.worst_margin(i);
-    result_.start.detail = result_.start.found ? "the start box's centre is good" : "the start box's centre is not good";
-    result_.start.evaluations = 1;
-  } else {
-    // The reference; when it is not good, the first sample's best good
-    // design (its global half is drawn now), and only then a start search.
-    std::vector<double> ref = problem_.reference();
-    for (const auto& [name, v] : options_.fixed) ref[*problem_.variable_index(name)] = v;
-    const std::size_t r = evaluate_into(problem_, evaluator_, Eigen::Map<const Matrix>(ref.data(), 1, static_cast<Eigen::Index>(dims_)), archive_);
-    result_.start.evaluations = 1;
-    if (archive_.good(r)) {
-      result_.start = {ref, true, true, "reference", "the reference design is good", archive_.worst_margin(r), "", 1};
-    } else {
-      result_.start.reference_violations = archive_.design_class(r) == DesignClass::failed
-                                               ? "evaluation failed: " + archive_.error(r)
-                                               : classify_violations(r);
-      result_.phases.start.seconds = seconds_since(t);
-      global_sample();
-      // While no design is good, the GPs point to the designs most likely to
-      // be: the largest upper bound mean + sd of the worst margin, one batch at
-      // a time, for at most a tenth of the budget.
-      auto best_good = [&] {
-        std::size_t best = archive_.size();
-        for (std::size_t i = 0; i < archive_.size(); ++i)
-          if (archive_.good(i) && (best == archive_.size() || archive_.worst_margin(i) > archive_.worst_margin(best))) best = i;
-        return best;
-      };
-      std::size_t best = best_good();
-      for (std::uint64_t draw = 0; best == archive_.size() && used() + batch_ <= budget_ / 10; ++draw) {
-        const std::size_t e0 = used();
-        const MarginGps gps = MarginGps::fit(problem_, space_, archive_, std::nullopt, gp_fit(kStartStream + draw));
-        const Matrix pool = sample_box(SamplingMethod::sobol, space_, kPoolPerDimension * std::max<std::size_t>(free_dims_, 1),
-                                       derive_seed(options_.seed, kPoolStream + 1000 + draw));
-        Matrix mean, sd;
-        gps.predict(pool, mean, sd);
-        std::vector<double> upper(static_cast<std::size_t>(pool.rows()));
-        for (Eigen::Index k = 0; k < pool.rows(); ++k) upper[static_cast<std::size_t>(k)] = (mean.row(k) + sd.row(k)).minCoeff();
-        std::vector<std::size_t> order(upper.size());
-        for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return upper[a] > upper[b]; });
-        order.resize(std::min(order.size(), batch_));
-        Matrix x(static_cast<Eigen::Index>(order.size()), static_cast<Eigen::Index>(dims_));
-        for (std::size_t k = 0; k < order.size(); ++k) x.row(static_cast<Eigen::Index>(k)) = pool.row(static_cast<Eigen::Index>(order[k]));
-        evaluate_into(problem_, evaluator_, x, archive_);
-        result_.frugal->initial += used() - e0;
-        result_.phases.explore.evaluations += used() - e0;
-        best = best_good();
-      }
-      if (best < archive_.size()) {
-        const auto x = archive_.design(best);
-        result_.start.design.assign(x.begin(), x.end());
-        result_.start.found = true;
-        result_.start.worst_margin = archive_.worst_margin(best);
-        result_.start.method = "GP-guided sample";
-        result_.start.detail = fmt::format("the best good design of the first {} true evaluations", archive_.size());
-      } else {
-        StartOptions so;
-        so.seed = derive_seed(options_.seed, kStartStream);
-        const std::size_t e0 = used();
-        const std::string violations = result_.start.reference_violations;
-        result_.start = find_start_design(problem_, evaluator_, space_, ref, so, archive_, budget_ / 4);
-        result_.start.reference_violations = violations;
-        result_.phases.start.evaluations += used() - e0;
-      }
+    if (archive_.good(i)) {
+      result_.start = {c, true, false, "start box", "the start box's centre is good; the first box grows from the start box",
+                       archive_.worst_margin(i), "", 1};
+      box_ = b;
     }
   }
+  std::size_t reference_row = archive_.size();
+  if (!result_.start.found) {
+    std::vector<double> ref = problem_.reference();
+    for (const auto& [name, v] : options_.fixed) ref[*problem_.variable_index(name)] = v;
+    reference_row = evaluate_into(problem_, evaluator_, Eigen::Map<const Matrix>(ref.data(), 1, static_cast<Eigen::Index>(dims_)), archive_);
+    if (archive_.good(reference_row))
+      result_.start = {ref, true, true, "reference", "the reference design is good", archive_.worst_margin(reference_row), "", 1};
+  }
   result_.phases.start.iterations = 1;
-  result_.phases.start.evaluations += 1;  // the reference or the start box's centre
-  result_.phases.start.seconds += seconds_since(t);
+  result_.phases.start.evaluations = used() - e0;
+  result_.phases.start.seconds = seconds_since(t);
+  if (!result_.start.found) {
+    const std::string violations = archive_.design_class(reference_row) == DesignClass::failed
+                                       ? "evaluation failed: " + archive_.error(reference_row)
+                                       : violated_names(reference_row);
+    const std::size_t best = gp_guided_start();
+    if (best < archive_.size()) {
+      const auto x = archive_.design(best);
+      result_.start = {std::vector<double>(x.begin(), x.end()), true, false, "GP-guided sample",
+                       fmt::format("the best good design of the first {} true evaluations", archive_.size()),
+                       archive_.worst_margin(best), violations, used() - e0};
+    } else {
+      const auto t2 = Clock::now();
+      const std::size_t e2 = used();
+      StartOptions so;
+      so.seed = derive_seed(options_.seed, kStartStream);
+      so.local_optimizer = options_.worst_case.local_optimizer;
+      const auto ref = archive_.design(reference_row);
+      result_.start = find_start_design(problem_, evaluator_, space_, std::vector<double>(ref.begin(), ref.end()), so, archive_,
+                                        budget_ / 4);
+      result_.start.reference_violations = violations;
+      result_.phases.start.evaluations += used() - e2;
+      result_.phases.start.seconds += seconds_since(t2);
+    }
+  }
   if (!result_.start.found) {
     result_.message = "no good design was found to start from";
     return false;
@@ -217,10 +194,53 @@ bool FrugalRun::start(const std::optional<Box>& start_box) {
   return true;
 }
 
+std::string FrugalRun::violated_names(std::size_t row) const {
+  std::string out;
+  const auto m = archive_.margins(row);
+  for (std::size_t r = 0; r < m.size(); ++r)
+    if (m[r] < 0.0) out += (out.empty() ? "" : ";") + problem_.requirements[r].qoi;
+  return out;
+}
+
+std::size_t FrugalRun::gp_guided_start() {
+  global_sample();
+  auto best_good = [&] {
+    std::size_t best = archive_.size();
+    for (std::size_t i = 0; i < archive_.size(); ++i)
+      if (archive_.good(i) && (best == archive_.size() || archive_.worst_margin(i) > archive_.worst_margin(best))) best = i;
+    return best;
+  };
+  std::size_t best = best_good();
+  for (std::uint64_t draw = 0; best == archive_.size() && used() + batch_ <= budget_ / 10; ++draw) {
+    if (fit_points() < free_dims_ + 3) break;  // the fallback start search takes over
+    const auto t = Clock::now();
+    const std::size_t e0 = used();
+    const MarginGps gps = MarginGps::fit(problem_, space_, archive_, std::nullopt, gp_fit(kGuidedStartStream + 2 * draw));
+    const Matrix pool = sample_box(SamplingMethod::sobol, space_, kPoolPerDimension * std::max<std::size_t>(free_dims_, 1),
+                                   derive_seed(options_.seed, kGuidedStartStream + 2 * draw + 1));
+    Matrix mean, sd;
+    gps.predict(pool, mean, sd);
+    std::vector<double> upper(static_cast<std::size_t>(pool.rows()));
+    for (Eigen::Index k = 0; k < pool.rows(); ++k) upper[static_cast<std::size_t>(k)] = (mean.row(k) + sd.row(k)).minCoeff();
+    std::vector<std::size_t> order(upper.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return upper[a] > upper[b]; });
+    order.resize(std::min(order.size(), batch_));
+    Matrix x(static_cast<Eigen::Index>(order.size()), static_cast<Eigen::Index>(dims_));
+    for (std::size_t k = 0; k < order.size(); ++k) x.row(static_cast<Eigen::Index>(k)) = pool.row(static_cast<Eigen::Index>(order[k]));
+    evaluate_into(problem_, evaluator_, x, archive_);
+    result_.frugal->initial += used() - e0;
+    result_.phases.explore.evaluations += used() - e0;
+    result_.phases.explore.seconds += seconds_since(t);
+    best = best_good();
+  }
+  return best;
+}
+
 void FrugalRun::global_sample() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
-  const std::size_t n = std::min(initial_ / 2, left() > final_reserve() ? left() - final_reserve() : 0);
+  const std::size_t n = std::min(initial_ / 2, left() > final_reserve() + batch_ ? left() - final_reserve() - batch_ : 0);
   if (n > 0) evaluate_into(problem_, evaluator_, sample_box(SamplingMethod::sobol, space_, n, derive_seed(options_.seed, kInitialStream)), archive_);
   global_done_ = true;
   result_.frugal->initial += used() - e0;
@@ -232,7 +252,7 @@ void FrugalRun::initial_sample() {
   if (!global_done_) global_sample();
   const auto t = Clock::now();
   const std::size_t e0 = used();
-  const std::size_t n = std::min(initial_ - initial_ / 2, left() > final_reserve() ? left() - final_reserve() : 0);
+  const std::size_t n = std::min(initial_ - initial_ / 2, left() > final_reserve() + batch_ ? left() - final_reserve() - batch_ : 0);
   if (n == 0) return;
   Box near = space_;
   for (std::size_t i = 0; i < dims_; ++i) {
@@ -329,34 +349,31 @@ Matrix FrugalRun::acquisitions(const MarginGps& gps, const BoxResult& gp_result)
 bool FrugalRun::round() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
+  result_.purity = {};  // a statement belongs to the box it sampled
   MarginGpFit fit = gp_fit(kGpStream + result_.frugal->rounds);
   // A new hyperparameter search when the data have grown by a quarter since
-  // the last; otherwise the last hyperparameters, conditioned on all data.
-  std::size_t points = 0;
-  for (std::size_t i = 0; i < archive_.size(); ++i) points += archive_.design_class(i) != DesignClass::failed;
-  points = std::min(points, gp_points_);
-  if (!hyper_.empty() && 4 * points < 5 * hyper_points_) fit.reuse = hyper_;
+  // the last (or every tenth round); otherwise the last hyperparameters,
+  // conditioned on the data.
+  const std::size_t points = fit_points();
+  if (!hyper_.empty() && 4 * points < 5 * hyper_points_ && result_.frugal->rounds % 10 != 0) fit.reuse = hyper_;
   std::optional<Box> focus;
   if (box_.dims()) focus = box_;
   const auto fit_start = Clock::now();
   const MarginGps gps = MarginGps::fit(problem_, space_, archive_, focus, fit);
-  if (fit.reuse.empty()) hyper_ = gps.hyperparameters(), hyper_points_ = gps.points();
+  if (fit.reuse.empty()) hyper_ = gps.hyperparameters(), hyper_points_ = points;
   result_.frugal->gp_points = gps.points();
   const BoxResult gp_result = gp_box(gps);
   result_.frugal->surrogate_seconds += seconds_since(fit_start);
   const Box previous = box_;
-  box_ = gp_result.box;
+  box_ = exclude_known_bad(gp_result.box);
 
   const Matrix x = acquisitions(gps, gp_result);
   const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(x.rows()), left() > final_reserve() ? left() - final_reserve() : 0);
   const std::size_t first = n ? evaluate_into(problem_, evaluator_, x.topRows(static_cast<Eigen::Index>(n)), archive_) : archive_.size();
-  std::size_t inside = 0, good = 0, bad_inside = 0;
-  for (std::size_t i = first; i < archive_.size(); ++i) {
-    good += archive_.good(i);
-    if (!box_.contains(archive_.design(i))) continue;
-    ++inside;
-    bad_inside += !archive_.good(i);
-  }
+  std::size_t good = 0;
+  for (std::size_t i = first; i < archive_.size(); ++i) good += archive_.good(i);
+  std::size_t bad_inside = 0;  // every true design known in the box, not only this batch
+  for (auto i : archive_.inside(box_)) bad_inside += !archive_.good(i);
   ++result_.frugal->rounds;
   result_.frugal->acquisitions += used() - e0;
   result_.phases.explore.iterations += 1;
@@ -375,16 +392,29 @@ bool FrugalRun::round() {
   return bad_inside == 0 && stable && gp_result.certified;
 }
 
+Box FrugalRun::exclude_known_bad(const Box& box) const {
+  // The GPs may not exclude what they cannot model (a failed evaluation
+  // trains nothing) or have smoothed over: trim such designs out of the box,
+  // by the cuts that lose the fewest good ones.
+  std::vector<std::size_t> good, bad;
+  for (auto i : archive_.inside(box)) (archive_.good(i) ? good : bad).push_back(i);
+  if (bad.empty()) return box;
+  const TrimResult r = trim_box(box, archive_.designs(good), archive_.designs(bad), trim_settings_);
+  return r.box;
+}
+
 bool FrugalRun::certify() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
   const std::size_t budget = left() > statement_size() ? left() - statement_size() : 0;
-  result_.worst_case = find_worst_case(problem_, evaluator_, box_, search_options(), &archive_, &archive_, budget);
+  WorstCaseOptions w = search_settings();
+  w.seed = derive_seed(options_.seed, kSearchStream + result_.searches);
+  ++result_.searches;
+  result_.worst_case = find_worst_case(problem_, evaluator_, box_, w, &archive_, &archive_, budget);
   result_.worst_case.searched = true;
   ++result_.phases.certify.iterations;
   result_.phases.certify.evaluations += used() - e0;
   result_.phases.certify.seconds += seconds_since(t);
-  if (result_.worst_case.violates) ++result_.violation_trims;
   return !result_.worst_case.violates && !result_.worst_case.budget_exhausted;
 }
 
@@ -405,7 +435,13 @@ bool FrugalRun::statement() {
   return n > 0 && good == n;
 }
 
+std::size_t FrugalRun::minimum_budget() const { return 1 + initial_ + batch_ + final_reserve(); }
+
 BoxResult FrugalRun::run(const std::optional<Box>& start_box) {
+  if (budget_ < minimum_budget())
+    throw InputError(fmt::format("budget: the frugal mode needs at least {} true evaluations here (the start, the first sample of {}, "
+                                 "one round of {}, the worst-case search and the statement's {} designs), not {}",
+                                 minimum_budget(), initial_, batch_, statement_size(), budget_));
   if (!start(start_box)) return finish();
   initial_sample();
   std::size_t stable = 0;
@@ -415,13 +451,21 @@ BoxResult FrugalRun::run(const std::optional<Box>& start_box) {
       stopped = fmt::format("the round limit ({})", options_.frugal.max_rounds);
     } else if (left() < final_reserve() + batch_) {
       stopped = "the budget: what is left is for the statements";
+    } else if (fit_points() < free_dims_ + 3) {
+      result_.message = fmt::format("only {} true evaluations did not fail: the GPs need at least {}", fit_points(), free_dims_ + 3);
+      break;
     } else {
       stable = round() ? stable + 1 : 0;
       if (stable < options_.frugal.stable_rounds) continue;
-      stopped = fmt::format("the box was stable for {} rounds, every true design in it good", stable);
+      stopped = fmt::format("the box was stable for {} rounds, every true design known in it good", stable);
+    }
+    if (!box_.dims()) {
+      result_.message = "the budget was spent before a first box: raise the budget (see docs/solution-boxes.md, \"Frugal mode\")";
+      break;
     }
     // The statements on the true model; a violation or a bad design found
-    // goes back to the rounds (it is in the archive, and the GPs learn it).
+    // goes back to the rounds (it is in the archive: the GPs learn it, and
+    // the next box is trimmed against it).
     const bool certified = certify();
     if (certified && statement()) {
       result_.certified = true;
@@ -444,6 +488,8 @@ BoxResult FrugalRun::run(const std::optional<Box>& start_box) {
 }
 
 BoxResult FrugalRun::finish() {
+  // Without a box the result is the start design (as in the box optimiser), never the design space.
+  if (!box_.dims() && !start_design_.empty()) box_ = Box(start_design_, start_design_);
   complete(result_, box_, budget_, batch_);
   return std::move(result_);
 }

@@ -70,9 +70,15 @@ MarginGps MarginGps::fit(const Problem& problem, const Box& space, const DesignA
     if (archive.design_class(i) != DesignClass::failed) rows.push_back(i);
   if (rows.size() < 2) throw std::invalid_argument("MarginGps::fit: fewer than 2 evaluated designs");
   if (focus && rows.size() > options.points) {
+    // Nearest first; at equal distance (inside the box: 0) the designs that
+    // are not good, then the newest, so that a violation just found always trains.
     std::vector<double> dist(archive.size(), 0.0);
     for (auto i : rows) dist[i] = distance_outside(archive.design(i), *focus, space);
-    std::stable_sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) { return dist[a] < dist[b]; });
+    std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
+      if (dist[a] != dist[b]) return dist[a] < dist[b];
+      if (archive.good(a) != archive.good(b)) return !archive.good(a);
+      return a > b;
+    });
     rows.resize(options.points);
     std::sort(rows.begin(), rows.end());
   }

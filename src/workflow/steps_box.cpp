@@ -162,7 +162,8 @@ StepResult run_box(StepContext& ctx) {
   BoxOutputs out;
   out.box_file = ctx.path("box.json");
   out.requirements_file = ctx.path("requirements.csv");
-  out.space_samples = ctx.settings.count("space_samples", out.space_samples, 0, kMaxDesignCount);
+  // A frugal box is for an expensive model: no design-space sample unless asked for.
+  out.space_samples = ctx.settings.count("space_samples", bo.mode == BoxMode::frugal ? 0 : out.space_samples, 0, kMaxDesignCount);
   out.extra["computed_on"] = on;
   const Json box = write_box_outputs(p, ev, r, bo, out).box;
 

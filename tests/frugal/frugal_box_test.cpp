@@ -139,7 +139,12 @@ TEST(FrugalBox, BadFrugalSettingsNameTheKey) {
     EXPECT_NE(m.find("kappa"), std::string::npos) << m;
   }
   const toml::table u = toml::parse(std::string_view("frugal = { batchsize = 4 }\n"), std::string_view("steps.toml"));
-  EXPECT_THROW(read_box_options(TomlReader(u, "steps.toml", "[box]"), lp.problem), InputError);
+  try {
+    read_box_options(TomlReader(u, "steps.toml", "[box]"), lp.problem);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("batchsize"), std::string::npos) << e.what();
+  }
   BoxOptions o;
   o.frugal.stable_rounds = 0;
   ASSERT_TRUE(o.Validate().has_value());
@@ -170,6 +175,65 @@ TEST(FrugalBox, AWorkflowStepComputesAndVerifiesAFrugalBox) {
   const auto verify = nlohmann::json::parse(verify_in);
   EXPECT_FALSE(verify["violates"].get<bool>());
   EXPECT_EQ(verify["good"], verify["samples"]);
+}
+
+TEST(FrugalBox, ABadReferenceIsLeftByTheGpGuidedStart) {
+  // The crash reference violates E_rem; the GPs point to a good design.
+  const BoxRun run = run_box("crash2d", BoxMode::frugal, 1);
+  const BoxResult& r = run.result;
+  EXPECT_FALSE(r.start.reference_good);
+  EXPECT_EQ(r.start.reference_violations, "E_rem");
+  EXPECT_EQ(r.start.method, "GP-guided sample");
+  EXPECT_TRUE(crash_good(r.start.design[0], r.start.design[1]));
+}
+
+TEST(FrugalBox, AFixedVariableKeepsItsValueAndTheBoxIsCertified) {
+  const LoadedProblem lp = load_problem(example("crash2d"));
+  Evaluator ev(lp.model, threads(1));
+  BoxOptions o;
+  o.mode = BoxMode::frugal;
+  o.fixed = {{"F2", 600e3}};
+  const BoxResult r = frugal_box(lp.problem, ev, o);
+  ASSERT_TRUE(r.certified) << r.message;
+  EXPECT_EQ(r.box.lower(1), 600e3);
+  EXPECT_EQ(r.box.upper(1), 600e3);
+  // Analytic, with F2 = 600 kN: E_rem <= 0 gives F1 >= m v0^2 / (2 x 0.3) - F2, and order F1 <= F2.
+  const double f1_min = 0.5 * 2000 * 15.6 * 15.6 / 0.3 - 600e3;
+  EXPECT_GE(r.box.lower(0), f1_min - 1e-6 * 600e3);
+  EXPECT_LE(r.box.upper(0), 600e3 + 1e-6 * 600e3);
+  EXPECT_GE(r.box.width(0), 0.95 * (600e3 - f1_min));
+}
+
+TEST(FrugalBox, AGoodStartBoxIsWhereTheFirstBoxGrowsFrom) {
+  const LoadedProblem lp = load_problem(example("crash2d"));
+  Evaluator ev(lp.model, threads(1));
+  BoxOptions o;
+  o.mode = BoxMode::frugal;
+  const Box start({400e3, 540e3}, {420e3, 560e3});  // inside the analytic optimum
+  const BoxResult r = frugal_box(lp.problem, ev, o, start);
+  EXPECT_EQ(r.start.method, "start box");
+  EXPECT_TRUE(r.certified) << r.message;
+  EXPECT_TRUE(r.box.contains(start.center()));
+  EXPECT_GE(r.box.volume(), 0.95 * crash_optimal_area());
+}
+
+TEST(FrugalBox, ATooSmallBudgetIsAnInputErrorNamingWhatItNeeds) {
+  const LoadedProblem lp = load_problem(example("crash2d"));
+  Evaluator ev(lp.model, threads(1));
+  BoxOptions o;
+  o.mode = BoxMode::frugal;
+  o.max_evaluations = 300;  // less than the statement's 347 fresh designs alone
+  try {
+    frugal_box(lp.problem, ev, o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("budget"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ev.evaluations(), 0U);  // nothing was evaluated
+  o.max_evaluations = 0;
+  o.frugal.initial_designs = 4;  // 2 free variables: the GPs need 5
+  ASSERT_TRUE(o.Validate(lp.problem).has_value());
+  EXPECT_EQ(o.Validate(lp.problem)->key, "frugal.initial_designs");
 }
 
 }  // namespace

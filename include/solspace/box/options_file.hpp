@@ -5,8 +5,8 @@
 // VerifyOptions::Validate(), and reports every error at its key (file, line,
 // key). What a key leaves out keeps the struct's default.
 //
-//   mode = "certified"          # or "probabilistic"
-//   budget = 0                  # evaluations; 0: 3000 + 1000 d
+//   mode = "certified"          # or "probabilistic", "frugal"
+//   budget = 0                  # evaluations; 0: 3000 + 1000 d (frugal: 1000 + 100 d)
 //   samples_per_iteration = 0   # 0: max(100, 10 d)
 //   target_purity = 0.99
 //   confidence = 0.95
@@ -14,6 +14,7 @@
 //   fix = ["F2"]                # at the reference; or { F2 = 600e3 }
 //   min_width = { F1 = 1e4 }    # in the variable's unit
 //   weight = { F1 = 2 }
+//   frugal = { batch = 16 }     # the frugal mode's settings (FrugalOptions)
 //
 // Verify: samples, method, target_purity, confidence, search (the
 // worst-case search, true), space_samples (0: no retained space).

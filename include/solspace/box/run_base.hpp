@@ -9,6 +9,7 @@
 #include "solspace/box/archive.hpp"
 #include "solspace/box/optimizer.hpp"
 #include "solspace/box/options.hpp"
+#include "solspace/box/trim.hpp"
 #include "solspace/core/box.hpp"
 #include "solspace/core/problem.hpp"
 #include "solspace/models/evaluator.hpp"
@@ -36,6 +37,7 @@ class BoxRunBase {
   DesignArchive archive_;           // every design this run evaluated, with its margins
   std::size_t evaluations_before_;  // the evaluator's count when the run began (see used())
   Box space_;                       // the design space with fixed variables collapsed
+  TrimSettings trim_settings_;      // fixed variables, minimum widths and weights by index
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -59,6 +59,12 @@ WorstCaseResult find_worst_case(const Problem& problem, Evaluator& evaluator, co
                                 DesignArchive* record = nullptr,
                                 std::size_t budget = std::numeric_limits<std::size_t>::max());
 
+// At most this many evaluations does find_worst_case() make with these
+// options on a box of `free_dims` free variables: the corners (all, or
+// max_corners and a corner descent), the face centres, the centre, the edge
+// midpoints, and the local searches.
+std::size_t worst_case_evaluation_bound(const WorstCaseOptions& options, std::size_t free_dims);
+
 // The slope of requirement `requirement`'s normalised margin at `point` (whose
 // margins are `margins`), by forward differences of step `step` x the box
 // width into the box, one batch of evaluations (recorded in `record` when
