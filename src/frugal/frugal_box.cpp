@@ -129,6 +129,7 @@ class FrugalRun : BoxRunBase {
   std::size_t budget_ = 0, batch_ = 0, initial_ = 0, gp_points_ = 0;
   std::vector<double> start_design_;
   bool global_done_ = false;
+  std::size_t guided_draws_ = 0;  // batches the GPs chose before a design was good
   Box box_;                // the GPs' box of the last round
   std::vector<GpHyperparameters> hyper_;  // of the last hyperparameter search
   std::size_t hyper_points_ = 0;          // the training points it had
@@ -169,8 +170,9 @@ bool FrugalRun::start(const std::optional<Box>& start_box) {
     const std::size_t best = gp_guided_start();
     if (best < archive_.size()) {
       const auto x = archive_.design(best);
-      result_.start = {std::vector<double>(x.begin(), x.end()), true, false, "GP-guided sample",
-                       fmt::format("the best good design of the first {} true evaluations", archive_.size()),
+      result_.start = {std::vector<double>(x.begin(), x.end()), true, false, guided_draws_ ? "GP-guided sample" : "space-filling sample",
+                       fmt::format("the best good design of the first {} true evaluations{}", archive_.size(),
+                                   guided_draws_ ? fmt::format(" ({} batches chosen by the GPs)", guided_draws_) : ""),
                        archive_.worst_margin(best), violations, used() - e0};
     } else {
       const auto t2 = Clock::now();
@@ -229,6 +231,7 @@ std::size_t FrugalRun::gp_guided_start() {
     Matrix x(static_cast<Eigen::Index>(order.size()), static_cast<Eigen::Index>(dims_));
     for (std::size_t k = 0; k < order.size(); ++k) x.row(static_cast<Eigen::Index>(k)) = pool.row(static_cast<Eigen::Index>(order[k]));
     evaluate_into(problem_, evaluator_, x, archive_);
+    ++guided_draws_;
     result_.frugal->initial += used() - e0;
     result_.phases.explore.evaluations += used() - e0;
     result_.phases.explore.seconds += seconds_since(t);

@@ -183,7 +183,8 @@ TEST(FrugalBox, ABadReferenceIsLeftByTheGpGuidedStart) {
   const BoxResult& r = run.result;
   EXPECT_FALSE(r.start.reference_good);
   EXPECT_EQ(r.start.reference_violations, "E_rem");
-  EXPECT_EQ(r.start.method, "GP-guided sample");
+  // Seed 1's first sample holds no good design: the GPs chose the next ones.
+  EXPECT_EQ(r.start.method, "GP-guided sample") << r.start.detail;
   EXPECT_TRUE(crash_good(r.start.design[0], r.start.design[1]));
 }
 
