@@ -19,3 +19,8 @@ target_link_libraries(solspace PRIVATE solspace_flags CLI11::CLI11 fmt::fmt nloh
   solspace::workflow
 )
 target_compile_definitions(solspace PRIVATE SOLSPACE_VERSION="${PROJECT_VERSION}")
+# Under mpirun the other ranks evaluate (docs/cluster.md), when MPI was found.
+if(TARGET solspace::cluster)
+  target_link_libraries(solspace PRIVATE solspace::cluster)
+  target_compile_definitions(solspace PRIVATE SOLSPACE_WITH_MPI=1)
+endif()

@@ -26,6 +26,17 @@ add_library(solspace_gmsh INTERFACE)
 target_include_directories(solspace_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(solspace_gmsh INTERFACE ${GMSH_LIBRARY})
 
+# MPI (Debian's OpenMPI) for evaluation across machines (docs/cluster.md):
+# optional; without it the CLI builds and runs on one process as before.
+option(SOLSPACE_WITH_MPI "Evaluate across MPI ranks when MPI is found (module cluster)" ON)
+if(SOLSPACE_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: solspace builds without evaluation across ranks (install libopenmpi-dev)")
+  endif()
+endif()
+
 if(SOLSPACE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

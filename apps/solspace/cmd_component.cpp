@@ -92,6 +92,7 @@ int run_optimize(const OptimizeCli& o) {
   if (!opt.IsValid(&why)) throw InputError("optimize: " + why);
   EvaluatorOptions eo;
   eo.threads = o.threads;
+  use_cluster(eo, lp.problem);
   Evaluator ev(lp.model, eo);
   const auto result = component::optimize_design(p, ev, opt);
   fmt::print("{}", result.BriefReport(p));
@@ -143,6 +144,7 @@ int run_doe_cli(const DoeCli& o) {
   EvaluatorOptions eo;
   eo.threads = o.threads;
   eo.progress = progress_printer("doe");
+  use_cluster(eo, lp.problem);
   Evaluator ev(lp.model, eo);
   const auto r = component::run_doe(p, ev, d);
   end_progress();

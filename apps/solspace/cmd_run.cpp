@@ -30,6 +30,7 @@ int run_run(const RunCliOptions& o) {
   ro.resume = o.resume;
   ro.threads = o.threads;
   ro.store = o.store;
+  ro.cluster = evaluation_cluster();
   ro.progress = progress_printer("  progress");
   ro.log = [](const std::string& line) {
     end_progress();

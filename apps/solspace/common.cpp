@@ -91,12 +91,29 @@ CLI::Option* add_store_option(CLI::App& sub, std::string& target) {
                         "(default: the problem's [store] file, for expensive models)");
 }
 
+namespace {
+std::shared_ptr<EvaluationCluster>& cluster_slot() {
+  static std::shared_ptr<EvaluationCluster> cluster;
+  return cluster;
+}
+}  // namespace
+
+void set_evaluation_cluster(std::shared_ptr<EvaluationCluster> cluster) { cluster_slot() = std::move(cluster); }
+const std::shared_ptr<EvaluationCluster>& evaluation_cluster() { return cluster_slot(); }
+std::size_t ranks() { return cluster_slot() ? cluster_slot()->workers() + 1 : 1; }
+
+void use_cluster(EvaluatorOptions& options, const Problem& problem) {
+  options.cluster = evaluation_cluster();
+  if (options.cluster) options.source = model_source(problem);
+}
+
 EvaluatorOptions command_evaluator_options(const LoadedProblem& loaded, unsigned threads, const std::string& store,
                                            ProgressCallback progress) {
   EvaluatorOptions eo;
   eo.threads = threads;
   eo.progress = std::move(progress);
   use_store(eo, loaded.problem, open_problem_store(loaded, store, ""));
+  use_cluster(eo, loaded.problem);
   return eo;
 }
 

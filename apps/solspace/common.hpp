@@ -44,10 +44,21 @@ CLI::Option* add_count_option(CLI::App& sub, const std::string& name, int& targe
 // --threads: 0 (all hardware threads) to 4 times the hardware threads.
 CLI::Option* add_threads_option(CLI::App& sub, unsigned& target);
 
+// The other MPI ranks, when solspace runs under mpirun (docs/cluster.md);
+// nullptr on a plain run. main() sets it.
+void set_evaluation_cluster(std::shared_ptr<EvaluationCluster> cluster);
+const std::shared_ptr<EvaluationCluster>& evaluation_cluster();
+// The processes of this run: 1, or the MPI ranks.
+std::size_t ranks();
+// Evaluator options that hand the model's evaluations to the other ranks,
+// when there are any.
+void use_cluster(EvaluatorOptions& options, const Problem& problem);
+
 // --store FILE: the evaluation store to look designs up in and add them to.
 CLI::Option* add_store_option(CLI::App& sub, std::string& target);
-// The Evaluator of a command: `threads`, `progress`, and the store (--store
-// FILE, or the problem's [store] file for an expensive model).
+// The Evaluator of a command: `threads`, `progress`, the store (--store
+// FILE, or the problem's [store] file for an expensive model), and the other
+// MPI ranks.
 EvaluatorOptions command_evaluator_options(const LoadedProblem& loaded, unsigned threads, const std::string& store,
                                            ProgressCallback progress = {});
 // " (N of them found in the store FILE)" after an evaluation; "" without a store.

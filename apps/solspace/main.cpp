@@ -10,8 +10,12 @@
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "common.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/interrupt.hpp"
+#ifdef SOLSPACE_WITH_MPI
+#include "solspace/cluster/mpi.hpp"
+#endif
 
 namespace solspace::cli {
 std::vector<CommandInfo>& commands() {
@@ -26,6 +30,13 @@ bool register_command(CommandInfo info) {
 
 int main(int argc, char** argv) {
   using namespace solspace;
+#ifdef SOLSPACE_WITH_MPI
+  // Under mpirun: rank 0 runs the command below, the other ranks evaluate
+  // for it; the session stops them and ends MPI on every way out of main.
+  cluster::MpiSession mpi(argc, argv);
+  if (mpi.rank() != 0) return mpi.serve();
+  cli::set_evaluation_cluster(mpi.cluster());
+#endif
   CLI::App app{"solspace: design vibrating systems top-down with solution spaces.\n"
                "Example: solspace check examples/crash2d/problem.toml"};
   app.set_version_flag("--version", std::string("solspace ") + SOLSPACE_VERSION);

@@ -180,12 +180,40 @@ EvaluationBatch Evaluator::evaluate(const Matrix& designs) {
   return out;
 }
 
+std::function<void()> Evaluator::progress_for(std::size_t n, const std::atomic<std::size_t>& done) const {
+  if (!options_.progress) return {};
+  return [this, n, &done, t0 = std::chrono::steady_clock::now()] {
+    EvaluationProgress p;
+    p.done = done.load();
+    p.total = n;
+    p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    options_.progress(p);
+  };
+}
+
+EvaluationBatch Evaluator::compute_remote(const Matrix& designs, const ChunkDone& chunk_done) {
+  ClusterJob job;
+  job.source = options_.source;
+  job.threads = options_.threads;
+  job.batch_size = options_.batch_size ? options_.batch_size : std::max<std::size_t>(1, model_.preferred_batch_size());
+  job.outputs = names_.size();
+  job.progress_interval = options_.progress_interval;
+  std::atomic<std::size_t> done{0};
+  const auto progress = progress_for(static_cast<std::size_t>(designs.rows()), done);
+  return options_.cluster->compute(job, designs, chunk_done ? chunk_done : ChunkDone([](auto&&...) {}),
+                                   [&](std::size_t d) {
+                                     done = d;
+                                     if (progress) progress();
+                                   });
+}
+
 EvaluationBatch Evaluator::compute(const Matrix& designs,
                                    const ChunkDone& chunk_done) {
   const auto n = static_cast<std::size_t>(designs.rows());
   EvaluationBatch out;
   out.resize(n, names_.size());
   if (n == 0) return out;
+  if (remote()) return compute_remote(designs, chunk_done);
 
   std::size_t chunk = options_.batch_size ? options_.batch_size : std::max<std::size_t>(1, model_.preferred_batch_size());
   // Enough chunks that every worker gets work and the load balances.
@@ -196,16 +224,7 @@ EvaluationBatch Evaluator::compute(const Matrix& designs,
   ParallelOptions po;
   po.threads = threads_;
   po.progress_interval = options_.progress_interval;
-  if (options_.progress) {
-    const auto t0 = std::chrono::steady_clock::now();
-    po.progress = [&, t0] {
-      EvaluationProgress p;
-      p.done = done.load();
-      p.total = n;
-      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      options_.progress(p);
-    };
-  }
+  po.progress = progress_for(n, done);
   // An abort or an interrupt stops every worker; parallel_for rethrows it.
   parallel_for(chunks, po, [&](std::size_t c, unsigned worker) {
     const std::size_t first = c * chunk;

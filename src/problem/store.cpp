@@ -85,6 +85,12 @@ std::string model_identity(const Problem& problem) {
   return fmt::format("{}:{:016x}", type, fnv1a64(text.str()));
 }
 
+ModelSource model_source(const Problem& problem) {
+  std::error_code ec;
+  if (problem.source.empty() || !fs::is_regular_file(problem.source, ec)) return {};
+  return {fs::absolute(problem.source), model_identity(problem)};
+}
+
 std::shared_ptr<EvaluationStore> open_problem_store(const LoadedProblem& loaded, const fs::path& requested,
                                                     const fs::path& fallback) {
   const StoreSettings s = read_store_settings(loaded.problem);  // checked even when --store overrides it

@@ -154,6 +154,8 @@ class WorkflowRun {
     eo.threads = options_.threads;
     eo.progress = options_.progress;
     use_store(eo, problem_, open_problem_store(loaded_, options_.store, outdir_ / kStoreFileName));
+    eo.cluster = options_.cluster;
+    if (eo.cluster) eo.source = model_source(problem_);
     return eo;
   }
 
@@ -168,7 +170,8 @@ class WorkflowRun {
     manifest_["problem_file"] = problem_.origin();
     manifest_["problem_hash"] = hex(problem_hash_);
     manifest_["seed"] = seed_;
-    manifest_["threads"] = evaluator_->threads();
+    manifest_["threads"] = evaluator_->threads();  // per rank
+    manifest_["ranks"] = options_.cluster ? options_.cluster->workers() + 1 : 1;
     if (const auto& store = evaluator_->store()) manifest_["store"] = store->path().string();
     manifest_["started"] = now_iso();
     manifest_["steps"] = Json::array();

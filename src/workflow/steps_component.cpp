@@ -12,6 +12,7 @@
 #include "solspace/core/error.hpp"
 #include "solspace/core/files.hpp"
 #include "solspace/core/samples.hpp"
+#include "solspace/problem/store.hpp"
 #include "solspace/workflow/step.hpp"
 
 namespace solspace::workflow {
@@ -47,6 +48,8 @@ LoadedComponent load_component(const StepContext& ctx, const std::string& file) 
 Evaluator component_evaluator(const StepContext& ctx, const LoadedComponent& c) {
   EvaluatorOptions eo;
   eo.threads = ctx.evaluator.threads();
+  eo.cluster = ctx.evaluator.cluster();  // the component's model on the same ranks
+  if (eo.cluster) eo.source = model_source(c.loaded.problem);
   return Evaluator(c.loaded.model, eo);
 }
 

@@ -3,6 +3,7 @@
 // batch of designs and get the results back in the same order; they never
 // start threads themselves. Results do not depend on the thread count,
 // because each design is evaluated independently and written to its own row.
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -11,6 +12,7 @@
 
 #include "solspace/core/evaluation.hpp"
 #include "solspace/core/matrix.hpp"
+#include "solspace/models/cluster.hpp"
 #include "solspace/models/model.hpp"
 #include "solspace/store/store.hpp"
 
@@ -35,6 +37,11 @@ struct EvaluatorOptions {
   // (what the model's results depend on; required with a store).
   std::shared_ptr<EvaluationStore> store;
   std::string model_identity;
+  // When set, with the model's `source`, and the cluster has workers, the
+  // designs are computed there (the store stays here); otherwise on this
+  // process's threads. `threads` is then each worker's thread count.
+  std::shared_ptr<EvaluationCluster> cluster;
+  ModelSource source;
 
   bool IsValid(std::string* why = nullptr) const;
 };
@@ -57,15 +64,19 @@ class Evaluator {
   std::size_t store_hits() const { return store_hits_; }
   const std::shared_ptr<EvaluationStore>& store() const { return options_.store; }
   void set_progress(ProgressCallback cb) { options_.progress = std::move(cb); }
+  const std::shared_ptr<EvaluationCluster>& cluster() const { return options_.cluster; }
+  // True when the designs are computed on the cluster's workers.
+  bool remote() const { return options_.cluster && !options_.source.empty() && options_.cluster->workers() > 0; }
 
  private:
   void evaluate_range(const Model& model, const Matrix& designs, std::size_t first, std::size_t count,
                       EvaluationBatch& out) const;
-  // Evaluates every row on the model; `chunk_done(results, first, count,
-  // seconds)` is called on the worker's thread after each chunk, when rows
-  // [first, first + count) of `results` are final.
-  using ChunkDone = std::function<void(const EvaluationBatch&, std::size_t, std::size_t, double)>;
+  // Evaluates every row on the model (or the cluster); `chunk_done` is
+  // called after each chunk, on the thread that ran it (ChunkDone).
   EvaluationBatch compute(const Matrix& designs, const ChunkDone& chunk_done);
+  EvaluationBatch compute_remote(const Matrix& designs, const ChunkDone& chunk_done);
+  // The progress callback for a call of n designs, of which `done` are done.
+  std::function<void()> progress_for(std::size_t n, const std::atomic<std::size_t>& done) const;
 
   Model model_;
   EvaluatorOptions options_;

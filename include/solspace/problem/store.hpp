@@ -35,6 +35,11 @@ StoreSettings read_store_settings(const Problem& problem);
 // answers for a changed model.
 std::string model_identity(const Problem& problem);
 
+// What another process (an MPI rank) needs to rebuild the problem's model:
+// its file as an absolute path, and model_identity(). Empty for a problem
+// that was not read from a file.
+ModelSource model_source(const Problem& problem);
+
 // The store a command uses, opened for writing: `requested` (--store) when
 // given; otherwise, when the model is expensive or [store] enabled = true,
 // the [store] file or `fallback` ("" : none). nullptr when there is none.

@@ -65,6 +65,8 @@ struct RunOptions {
   // The evaluation store (problem/store.hpp); "" : the problem's [store]
   // file, or OUTDIR/evaluations.sqlite for an expensive model.
   std::filesystem::path store;
+  // The other processes that evaluate (MPI ranks, docs/cluster.md); nullptr: this one.
+  std::shared_ptr<EvaluationCluster> cluster;
 };
 
 struct StepReport {
