@@ -26,8 +26,9 @@ endfunction()
 # solspace_test(NAME SOURCES ... DEPS ...) builds one GoogleTest executable and
 # registers its tests with ctest. Tests run from the project root, so that
 # examples/ and tests/data/ paths read naturally.
+# ENVIRONMENT VAR=VALUE sets a variable for its tests (one, without ';').
 function(solspace_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT;ENVIRONMENT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${T_DEPS} solspace_flags GTest::gtest GTest::gtest_main)
@@ -36,9 +37,13 @@ function(solspace_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  set(extra)
+  if(T_ENVIRONMENT)
+    set(extra ENVIRONMENT "${T_ENVIRONMENT}")
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        DISCOVERY_MODE PRE_TEST NO_PRETTY_VALUES NO_PRETTY_TYPES
-                       PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+                       PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}" ${extra})
 endfunction()
 
 # solspace_bench(NAME SOURCES ... DEPS ...) builds one Google Benchmark executable.

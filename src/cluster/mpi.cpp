@@ -44,8 +44,22 @@ enum Tag : int {
 enum class Outcome : std::uint64_t { ok = 0, aborted = 1, interrupted = 2, error = 3 };
 
 // OpenMPI's blocking calls spin; the loops here poll and sleep instead, so
-// that a waiting rank leaves its core to the ranks that compute.
+// that a waiting rank leaves its core to the ranks that compute. The sleep
+// starts short (a quick model's chunk comes back within microseconds) and
+// doubles up to a millisecond while nothing arrives.
 constexpr auto kPollSleep = std::chrono::milliseconds(1);
+class Backoff {
+ public:
+  void idle() {
+    std::this_thread::sleep_for(sleep_);
+    sleep_ = std::min<std::chrono::microseconds>(sleep_ * 2, kPollSleep);
+  }
+  void reset() { sleep_ = kShortest; }
+
+ private:
+  static constexpr std::chrono::microseconds kShortest{20};
+  std::chrono::microseconds sleep_{kShortest};
+};
 
 class Writer {
  public:
@@ -233,6 +247,7 @@ class MpiSession::Workers final : public EvaluationCluster {
     std::optional<std::pair<std::uint64_t, std::string>> aborted, failed;  // the lowest-numbered chunk's
     int interrupted = 0;
     auto last_progress = Clock::now();
+    Backoff backoff;
     for (;;) {
       throw_if_interrupted();  // the running chunks' results are discarded when they arrive
       const bool stopping = aborted || failed || interrupted != 0;
@@ -281,7 +296,8 @@ class MpiSession::Workers final : public EvaluationCluster {
         progress(done);
         last_progress = Clock::now();
       }
-      if (!busy) std::this_thread::sleep_for(kPollSleep);
+      if (busy) backoff.reset();
+      else backoff.idle();
     }
     if (interrupted != 0) throw Interrupted(interrupted);
     if (aborted) throw EvaluationAborted(aborted->second);
@@ -339,12 +355,13 @@ class MpiSession::Workers final : public EvaluationCluster {
     }
     std::size_t replies = 0;
     std::optional<std::pair<int, std::string>> error;  // the lowest rank's
+    Backoff backoff;
     while (replies < workers_.size()) {
       throw_if_interrupted();
       outbox_.progress();
       auto m = poll();
       if (!m) {
-        std::this_thread::sleep_for(kPollSleep);
+        backoff.idle();
         continue;
       }
       if (m->tag == kResult) {  // a stale result of an abandoned call
@@ -404,13 +421,15 @@ int MpiSession::serve() {
   };
   std::map<std::uint64_t, Served> models;
   Outbox outbox;
+  Backoff backoff;
   for (;;) {
     outbox.progress();
     auto m = poll(0);
     if (!m) {
-      std::this_thread::sleep_for(kPollSleep);
+      backoff.idle();
       continue;
     }
+    backoff.reset();
     Reader in(m->bytes);
     Writer reply;
     if (m->tag == kStop) {

@@ -72,7 +72,8 @@ std::string tail_of_file(const fs::path& p, std::size_t max_chars = 400) {
 
 fs::path make_batch_dir(const fs::path& parent) {
   fs::create_directories(parent);
-  std::string templ = (parent / "solspace-cmd-XXXXXX").string();
+  // The process in the name too: ranks on several nodes may share one scratch folder.
+  std::string templ = (parent / fmt::format("solspace-cmd-{}-XXXXXX", ::getpid())).string();
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');
   if (!::mkdtemp(buf.data())) throw RuntimeError(fmt::format("cannot create a folder in {}: {}", parent.string(), std::strerror(errno)));

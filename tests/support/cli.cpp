@@ -62,10 +62,12 @@ CliResult run_program(const std::string& program, const std::vector<std::string>
   return r;
 }
 
-CliProcess::CliProcess(const std::vector<std::string>& args) {
+CliProcess::CliProcess(const std::vector<std::string>& args) : CliProcess(solspace_binary(), args) {}
+
+CliProcess::CliProcess(const std::string& program, const std::vector<std::string>& args) {
   char templ[] = "/tmp/solspace-cli-XXXXXX";
   dir_ = ::mkdtemp(templ);
-  std::string cmd = "exec " + quote(solspace_binary());
+  std::string cmd = "exec " + quote(program);
   for (const auto& a : args) cmd.append(" ").append(quote(a));
   cmd.append(" >").append(quote(dir_ + "/out")).append(" 2>").append(quote(dir_ + "/err"));
   std::vector<std::string> argv_store = {"/bin/sh", "-c", cmd};

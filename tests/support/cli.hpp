@@ -21,6 +21,8 @@ CliResult run_program(const std::string& program, const std::vector<std::string>
 class CliProcess {
  public:
   explicit CliProcess(const std::vector<std::string>& args);
+  // Any program (mpirun) the same way.
+  CliProcess(const std::string& program, const std::vector<std::string>& args);
   ~CliProcess();  // kills it if it still runs
   CliProcess(const CliProcess&) = delete;
   CliProcess& operator=(const CliProcess&) = delete;
