@@ -47,10 +47,12 @@ int run_sample(const SampleOptions& o) {
   write_file_atomically(o.output, samples_csv(p, x, r, c));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  fmt::print("{} designs ({}, seed {}{}): {} good, {} bad, {} failed; {:.4g} evaluations/s on {} thread{}; wall time {:.3g} s -> {}{}\n",
+  const std::string on = ev.remote() ? fmt::format("{} evaluating MPI ranks", ranks() - 1)
+                                     : fmt::format("{} thread{}", ev.threads(), ev.threads() == 1 ? "" : "s");
+  fmt::print("{} designs ({}, seed {}{}): {} good, {} bad, {} failed; {:.4g} evaluations/s on {}; wall time {:.3g} s -> {}{}\n",
              o.n, to_string(*method), o.seed, o.box.empty() ? "" : ", in " + o.box, c.count(DesignClass::good),
-             c.count(DesignClass::bad), c.count(DesignClass::failed), static_cast<double>(o.n) / std::max(eval_s, 1e-9),
-             ev.threads(), ev.threads() == 1 ? "" : "s", wall, o.output, store_note(ev));
+             c.count(DesignClass::bad), c.count(DesignClass::failed), static_cast<double>(o.n) / std::max(eval_s, 1e-9), on,
+             wall, o.output, store_note(ev));
   return 0;
 }
 
