@@ -7,7 +7,6 @@
 #include <chrono>
 #include <csignal>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -50,7 +49,7 @@ std::string problem(const fs::path& logdir, double pause, int batch, const std::
   fs::create_directories(logdir);
   return test::command_problem_toml("ranks", fmt::format("{} {} {} {} {{input}} {{output}}", kScript, logdir.string(), pause,
                                                          failures ? "fail" : "ok"),
-                                    fmt::format("batch_size = {}", batch), workflow);
+                                    fmt::format("batch_size = {}\nscratch = \"scratch\"", batch), workflow);
 }
 
 std::vector<std::string> log_lines(const fs::path& file) {
@@ -67,13 +66,7 @@ std::set<std::string> ranks_in(const fs::path& log) {
   return ranks;
 }
 
-// The evaluations `store info` counts for the only model.
-long long stored(const fs::path& store) {
-  const auto r = run_cli({"store", "info", store.string()});
-  std::smatch m;
-  static const std::regex row(R"(\n\s*1\s+command\s+(\d+)\s+(\d+))");
-  return r.exit_code == 0 && std::regex_search(r.out, m, row) ? std::stoll(m[1]) : -1;
-}
+long long stored(const fs::path& store) { return test::stored_evaluations(store.string()); }
 
 // The verdict of `verify --json` without its timing.
 nlohmann::json verdict(const std::string& out) {
@@ -202,15 +195,8 @@ TEST(ClusterCli, AKilledRankEndsTheRunAndARerunComputesOnlyWhatWasLost) {
     EXPECT_NE(code, 0) << run.err();
     EXPECT_NE(code, -1) << "the run did not end within 60 s of the kill";
   }
-  // The simulators running at the kill finish their designs (0.15 s), unstored:
-  // wait until the log has not grown for a second (at most 20 s).
-  std::size_t computed = log_lines(logs / "log").size();
-  for (auto quiet_since = std::chrono::steady_clock::now(), deadline = quiet_since + std::chrono::seconds(20);
-       std::chrono::steady_clock::now() - quiet_since < std::chrono::seconds(1) && std::chrono::steady_clock::now() < deadline;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (const std::size_t now = log_lines(logs / "log").size(); now != computed)
-      computed = now, quiet_since = std::chrono::steady_clock::now();
-  }
+  // The simulators running at the kill finish their designs (0.15 s), unstored.
+  const std::size_t computed = test::wait_until_steady([&] { return log_lines(logs / "log").size(); });
   ASSERT_GE(computed, 12u);
   ASSERT_LT(computed, 40u) << "the run ended before it was killed";
   const long long kept = stored(store);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <csignal>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <thread>
 
@@ -41,13 +40,7 @@ std::size_t lines(const fs::path& file) {
   return n;
 }
 
-// The evaluations `store info` counts for the only model.
-long long stored(const fs::path& store) {
-  const auto r = run_cli({"store", "info", store.string()});
-  std::smatch m;
-  static const std::regex row(R"(\n\s*1\s+command\s+(\d+)\s+(\d+))");
-  return r.exit_code == 0 && std::regex_search(r.out, m, row) ? std::stoll(m[1]) : -1;
-}
+long long stored(const fs::path& store) { return test::stored_evaluations(store.string()); }
 
 TEST(StoreCli, ASecondSampleComputesNothingAndWritesTheSameFile) {
   test::TempDir dir;
@@ -132,14 +125,8 @@ TEST(StoreCli, KillNineLosesAtMostTheRunningBatches) {
     run.signal(SIGKILL);
     EXPECT_EQ(run.wait(20), 128 + SIGKILL);
   }
-  // The simulators running at the kill finish their designs (0.15 s), unstored:
-  // wait until the log has not grown for a second (at most 20 s).
-  std::size_t computed = lines(dir / "logs" / "log");
-  for (auto quiet_since = std::chrono::steady_clock::now(), deadline = quiet_since + std::chrono::seconds(20);
-       std::chrono::steady_clock::now() - quiet_since < std::chrono::seconds(1) && std::chrono::steady_clock::now() < deadline;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (const std::size_t now = lines(dir / "logs" / "log"); now != computed) computed = now, quiet_since = std::chrono::steady_clock::now();
-  }
+  // The simulators running at the kill finish their designs (0.15 s), unstored.
+  const std::size_t computed = test::wait_until_steady([&] { return lines(dir / "logs" / "log"); });
   ASSERT_GE(computed, 12u);
   ASSERT_LT(computed, 40u) << "the run ended before it was killed";
   const long long kept = stored(store);

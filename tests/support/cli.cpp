@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <chrono>
 #include <csignal>
@@ -60,6 +61,24 @@ CliResult run_program(const std::string& program, const std::vector<std::string>
   r.out = slurp(tmp / "out");
   r.err = slurp(tmp / "err");
   return r;
+}
+
+long long stored_evaluations(const std::string& store) {
+  const auto r = run_cli({"store", "info", store});
+  std::smatch m;
+  static const std::regex row(R"(\n\s*1\s+\S+\s+(\d+)\s+(\d+))");
+  return r.exit_code == 0 && std::regex_search(r.out, m, row) ? std::stoll(m[1]) : -1;
+}
+
+std::size_t wait_until_steady(const std::function<std::size_t()>& count, int limit) {
+  std::size_t last = count();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(limit);
+  for (auto steady_since = std::chrono::steady_clock::now();
+       std::chrono::steady_clock::now() - steady_since < std::chrono::seconds(1) && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (const std::size_t now = count(); now != last) last = now, steady_since = std::chrono::steady_clock::now();
+  }
+  return last;
 }
 
 CliProcess::CliProcess(const std::vector<std::string>& args) : CliProcess(solspace_binary(), args) {}

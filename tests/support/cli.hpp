@@ -1,5 +1,7 @@
 #pragma once
 // Running the solspace binary from tests, capturing its exit code and output.
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,15 @@ CliResult run_cli(const std::vector<std::string>& args);
 std::string solspace_binary();
 // Runs any program of the build (an example) the same way.
 CliResult run_program(const std::string& program, const std::vector<std::string>& args);
+
+// The evaluations `solspace store info STORE` counts for the store's only
+// model; -1 when it cannot tell.
+long long stored_evaluations(const std::string& store);
+
+// Waits until `count()` has not changed for a second (at most `limit`
+// seconds) and returns its last value: for the simulators that a kill
+// leaves running to finish their designs.
+std::size_t wait_until_steady(const std::function<std::size_t()>& count, int limit = 20);
 
 // solspace running in the background, for tests that signal or race it.
 class CliProcess {
