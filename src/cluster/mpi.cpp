@@ -48,6 +48,8 @@ enum class Outcome : std::uint64_t { ok = 0, aborted = 1, interrupted = 2, error
 // starts short (a quick model's chunk comes back within microseconds) and
 // doubles up to a millisecond while nothing arrives.
 constexpr auto kPollSleep = std::chrono::milliseconds(1);
+constexpr std::size_t kBatchesPerThread = 8;
+
 class Backoff {
  public:
   void idle() {
@@ -235,11 +237,13 @@ class MpiSession::Workers final : public EvaluationCluster {
     out.resize(n, job.outputs);
     if (n == 0) return out;
     const Loaded& model = load(job);
-    // Chunks: many per worker, so that the load balances to the end; at
-    // most a model batch per thread of a worker.
+    // Chunks: about 16 per worker, so that the load balances to the end,
+    // and at most 8 model batches per thread of a worker: large enough that
+    // a round trip (a millisecond or so) costs little against a model that
+    // takes one design per call (an mbs model: ~10 ms a design).
     const std::size_t w = workers_.size();
-    const std::size_t chunk = std::max<std::size_t>(
-        1, std::min(std::max<std::size_t>(1, job.batch_size) * model.threads, (n + 16 * w - 1) / (16 * w)));
+    const std::size_t most = kBatchesPerThread * std::max<std::size_t>(1, job.batch_size) * model.threads;
+    const std::size_t chunk = std::max<std::size_t>(1, std::min(most, (n + 16 * w - 1) / (16 * w)));
     const std::size_t chunks = (n + chunk - 1) / chunk;
     const std::uint64_t id = ++jobs_;
 

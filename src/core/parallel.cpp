@@ -1,5 +1,7 @@
 #include "solspace/core/parallel.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -12,7 +14,15 @@
 
 namespace solspace {
 
-unsigned hardware_threads() { return std::max(1U, std::thread::hardware_concurrency()); }
+unsigned hardware_threads() {
+  // The CPUs this process may run on: an MPI rank bound to some cores
+  // (mpirun --bind-to, Slurm's --cpus-per-task) or a run under taskset uses
+  // those, not every core of the node.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return static_cast<unsigned>(CPU_COUNT(&set));
+  return std::max(1U, std::thread::hardware_concurrency());
+}
 
 unsigned resolve_threads(unsigned requested) { return requested ? requested : hardware_threads(); }
 

@@ -9,7 +9,7 @@
 
 namespace solspace {
 
-// Every hardware thread (at least 1).
+// Every hardware thread this process may run on (its CPU affinity; at least 1).
 unsigned hardware_threads();
 // `requested` threads, or every hardware thread when it is 0.
 unsigned resolve_threads(unsigned requested);

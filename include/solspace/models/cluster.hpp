@@ -33,7 +33,7 @@ using ChunkDone = std::function<void(const EvaluationBatch& results, std::size_t
 struct ClusterJob {
   ModelSource source;
   unsigned threads = 0;         // per worker; 0: all of its hardware threads
-  std::size_t batch_size = 1;   // designs per model call (bounds a chunk: batch_size x a worker's threads)
+  std::size_t batch_size = 1;   // designs per model call (bounds a chunk: a few batches per thread of a worker)
   std::size_t outputs = 0;      // QoIs per design
   std::chrono::milliseconds progress_interval{500};
 };
