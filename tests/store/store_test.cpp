@@ -214,6 +214,81 @@ TEST(EvaluatorWithStore, ComputesOnlyWhatTheStoreLacksWithIdenticalResults) {
   }
 }
 
+// Another process's ranks, in this one (no MPI): each chunk of `chunk` rows
+// is computed by an Evaluator of its own, as a worker rank does; the calls
+// and the jobs are recorded.
+class InProcessCluster final : public EvaluationCluster {
+ public:
+  InProcessCluster(Model model, std::size_t workers, std::size_t chunk)
+      : model_(std::move(model)), workers_(workers), chunk_(chunk) {}
+  std::size_t workers() const override { return workers_; }
+  EvaluationBatch compute(const ClusterJob& job, const Matrix& designs, const ChunkDone& chunk_done,
+                          const std::function<void(std::size_t)>& progress) override {
+    jobs.push_back(job);
+    const auto n = static_cast<std::size_t>(designs.rows());
+    EvaluationBatch out;
+    out.resize(n, job.outputs);
+    Evaluator worker(model_, EvaluatorOptions{});
+    for (std::size_t first = 0; first < n; first += chunk_) {
+      const std::size_t count = std::min(chunk_, n - first);
+      out.assign_rows(first, worker.evaluate(designs.middleRows(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(count))));
+      chunk_done(out, first, count, 0.5);
+      progress(first + count);
+    }
+    return out;
+  }
+  std::vector<ClusterJob> jobs;
+
+ private:
+  Model model_;
+  std::size_t workers_, chunk_;
+};
+
+// With a cluster that has workers and the model's source, the Evaluator hands
+// it only what the store lacks, stores what comes back, and the results are
+// those of a plain evaluation; without workers or a source it computes itself.
+TEST(EvaluatorWithStore, AClusterComputesOnlyWhatTheStoreLacks) {
+  test::TempDir dir;
+  const Matrix x = designs(40);
+  CountingModel plain_model;
+  const EvaluationBatch expected = Evaluator(Model(plain_model), EvaluatorOptions{}).evaluate(x);
+
+  CountingModel remote_model, local_model;
+  auto cluster = std::make_shared<InProcessCluster>(Model(remote_model), 3, 6);
+  const auto store = EvaluationStore::open(dir / "e.sqlite", StoreAccess::read_write);
+  EvaluatorOptions o = with_store(store, 5);
+  o.cluster = cluster;
+  o.source = {"/somewhere/problem.toml", "test:counting"};
+  Evaluator ev(Model(local_model), o);
+  EXPECT_TRUE(ev.remote());
+  // 25 designs, then all 40: the second call hands out only the 15 new ones.
+  ev.evaluate(x.topRows(25));
+  expect_same(ev.evaluate(x), expected);
+  EXPECT_EQ(local_model.computed->load(), 0u);
+  EXPECT_EQ(remote_model.computed->load(), 40u);
+  EXPECT_EQ(ev.store_hits(), 25u);
+  EXPECT_EQ(store->models().at(0).evaluations, 40u);
+  ASSERT_EQ(cluster->jobs.size(), 2u);
+  EXPECT_EQ(cluster->jobs[0].source.file, "/somewhere/problem.toml");
+  EXPECT_EQ(cluster->jobs[0].source.identity, "test:counting");
+  EXPECT_EQ(cluster->jobs[0].threads, 5u);     // each worker's
+  EXPECT_EQ(cluster->jobs[0].batch_size, 7u);  // the model's
+  EXPECT_EQ(cluster->jobs[0].outputs, 2u);
+
+  // No workers, or no source: this process computes.
+  CountingModel alone_model;
+  EvaluatorOptions none;
+  none.cluster = std::make_shared<InProcessCluster>(Model(alone_model), 0, 6);
+  none.source = o.source;
+  Evaluator without_workers(Model(alone_model), none);
+  EXPECT_FALSE(without_workers.remote());
+  expect_same(without_workers.evaluate(x), expected);
+  none.cluster = cluster;
+  none.source = {};
+  EXPECT_FALSE(Evaluator(Model(alone_model), none).remote());
+  EXPECT_EQ(cluster->jobs.size(), 2u);
+}
+
 // Duplicates within a batch are computed once; a call that ends in
 // EvaluationAborted keeps its good designs but none of its failures (they may
 // be the environment's: a licence server, a missing program).
