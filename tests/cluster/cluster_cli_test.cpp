@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -44,11 +45,12 @@ test::CliResult run_mpi(int ranks, const std::vector<std::string>& args) {
 
 // A problem on rank_sim.sh, which logs the rank of each design it computes to
 // LOGDIR/log, sleeps `pause` s per call of `batch` designs, and fails some
-// designs unless `failures` is false.
-std::string problem(const fs::path& logdir, double pause, int batch, const std::string& workflow = "", bool failures = true) {
+// designs (`failures`: "fail"; "ok": none; "broken": all, the same way).
+std::string problem(const fs::path& logdir, double pause, int batch, const std::string& workflow = "",
+                    const std::string& failures = "fail", const std::string& program = kScript) {
   fs::create_directories(logdir);
-  return test::command_problem_toml("ranks", fmt::format("{} {} {} {} {{input}} {{output}}", kScript, logdir.string(), pause,
-                                                         failures ? "fail" : "ok"),
+  return test::command_problem_toml("ranks", fmt::format("{} {} {} {} {{input}} {{output}}", program, logdir.string(), pause,
+                                                         failures),
                                     fmt::format("batch_size = {}\nscratch = \"scratch\"", batch), workflow);
 }
 
@@ -143,6 +145,41 @@ TEST(ClusterCli, ARunRecordsItsRanks) {
   EXPECT_EQ(nlohmann::json::parse(read_file(dir / "b" / "run.json"))["ranks"], 2);
 }
 
+// A simulator that fails every design the same way stops the run on several
+// ranks as on one process, with the same message.
+TEST(ClusterCli, ASimulatorThatAlwaysFailsStopsTheRunAsOnOneProcess) {
+  test::TempDir dir;
+  const auto p = dir.write("p.toml", problem(dir / "logs", 0.0, 1, "", "broken"));
+  const auto plain = run_cli({"sample", p.string(), "-n", "40", "-o", (dir / "a.csv").string()});
+  EXPECT_EQ(plain.exit_code, 1) << plain.err;
+  const auto two = run_mpi(3, {"sample", p.string(), "-n", "40", "-o", (dir / "b.csv").string()});
+  EXPECT_NE(two.exit_code, 0) << two.err;
+  for (const auto* r : {&plain, &two}) {
+    EXPECT_NE(r->err.find("all failed the same way"), std::string::npos) << r->err;
+    EXPECT_NE(r->err.find("licence server not reachable"), std::string::npos) << r->err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a.csv"));
+  EXPECT_FALSE(fs::exists(dir / "b.csv"));
+}
+
+// A rank that cannot rebuild the model (here: the simulator is not on its
+// PATH) is an error that names the rank and the problem file.
+TEST(ClusterCli, ARankWithoutTheSimulatorIsAnErrorNamingTheRankAndTheFile) {
+  test::TempDir dir;
+  fs::create_directories(dir / "bin");
+  fs::copy_file(kScript, dir / "bin" / "ranksim");
+  const auto p = dir.write("p.toml", problem(dir / "logs", 0.0, 1, "", "ok", "ranksim"));
+  const std::string path = fmt::format("PATH={}:{}", (dir / "bin").string(), std::getenv("PATH"));
+  // MPMD: rank 0 finds ranksim on its PATH, rank 1 does not.
+  const auto r = test::run_program(SOLSPACE_MPIEXEC, {"--allow-run-as-root", "--oversubscribe", "-n", "1", "env", path,
+                                                      test::solspace_binary(), "sample", p.string(), "-n", "10", "-o",
+                                                      (dir / "a.csv").string(), ":", "-n", "1", test::solspace_binary()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("rank 1 cannot evaluate the model of " + p.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'ranksim' is not on PATH"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "a.csv"));
+}
+
 // The child of `parent` whose environment names MPI rank `rank`; -1 when none.
 int rank_process(int parent, int rank) {
   const std::string wanted = fmt::format("OMPI_COMM_WORLD_RANK={}", rank);
@@ -177,7 +214,7 @@ int rank_process(int parent, int rank) {
 TEST(ClusterCli, AKilledRankEndsTheRunAndARerunComputesOnlyWhatWasLost) {
   test::TempDir dir;
   const auto logs = dir / "logs";
-  const auto p = dir.write("p.toml", problem(logs, 0.15, 1, "", false));
+  const auto p = dir.write("p.toml", problem(logs, 0.15, 1, "", "ok"));
   const auto store = dir / "e.sqlite";
   const std::vector<std::string> sample = {"sample", p.string(), "-n", "40", "--threads", "2", "--store", store.string(),
                                            "-o", (dir / "a.csv").string()};
