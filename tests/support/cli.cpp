@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <chrono>
 #include <csignal>
@@ -64,10 +63,16 @@ CliResult run_program(const std::string& program, const std::vector<std::string>
 }
 
 long long stored_evaluations(const std::string& store) {
+  // The table's row of model 1: "    1  NAME  EVALUATIONS  FAILED  ...".
   const auto r = run_cli({"store", "info", store});
-  std::smatch m;
-  static const std::regex row(R"(\n\s*1\s+\S+\s+(\d+)\s+(\d+))");
-  return r.exit_code == 0 && std::regex_search(r.out, m, row) ? std::stoll(m[1]) : -1;
+  std::istringstream lines(r.out);
+  for (std::string line; r.exit_code == 0 && std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string model, name;
+    long long evaluations = -1;
+    if (words >> model >> name >> evaluations && model == "1") return evaluations;
+  }
+  return -1;
 }
 
 std::size_t wait_until_steady(const std::function<std::size_t()>& count, int limit) {
