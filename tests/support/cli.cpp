@@ -62,10 +62,36 @@ CliResult run_program(const std::string& program, const std::vector<std::string>
   return r;
 }
 
-CliProcess::CliProcess(const std::vector<std::string>& args) {
+long long stored_evaluations(const std::string& store) {
+  // The table's row of model 1: "    1  NAME  EVALUATIONS  FAILED  ...".
+  const auto r = run_cli({"store", "info", store});
+  std::istringstream lines(r.out);
+  for (std::string line; r.exit_code == 0 && std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string model, name;
+    long long evaluations = -1;
+    if (words >> model >> name >> evaluations && model == "1") return evaluations;
+  }
+  return -1;
+}
+
+std::size_t wait_until_steady(const std::function<std::size_t()>& count, int limit) {
+  std::size_t last = count();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(limit);
+  for (auto steady_since = std::chrono::steady_clock::now();
+       std::chrono::steady_clock::now() - steady_since < std::chrono::seconds(1) && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (const std::size_t now = count(); now != last) last = now, steady_since = std::chrono::steady_clock::now();
+  }
+  return last;
+}
+
+CliProcess::CliProcess(const std::vector<std::string>& args) : CliProcess(solspace_binary(), args) {}
+
+CliProcess::CliProcess(const std::string& program, const std::vector<std::string>& args) {
   char templ[] = "/tmp/solspace-cli-XXXXXX";
   dir_ = ::mkdtemp(templ);
-  std::string cmd = "exec " + quote(solspace_binary());
+  std::string cmd = "exec " + quote(program);
   for (const auto& a : args) cmd.append(" ").append(quote(a));
   cmd.append(" >").append(quote(dir_ + "/out")).append(" 2>").append(quote(dir_ + "/err"));
   std::vector<std::string> argv_store = {"/bin/sh", "-c", cmd};
