@@ -11,9 +11,11 @@
 // swept entities) and when a Delaunay triangulation fails. LeakSanitizer
 // would fail every program that meshes; these leaks are gmsh's, so every
 // program linking this file tells LeakSanitizer to ignore allocations made
-// inside gmsh and OpenCASCADE. Unused outside sanitizer builds.
+// inside gmsh and OpenCASCADE. Unused outside sanitizer builds. Weak: the
+// gmsh plugin's loader (src/rubber_mount/mesher_loader.cpp) defines the same,
+// since LeakSanitizer reads it from the program, not from the plugin.
 extern "C" const char* __lsan_default_suppressions();
-extern "C" const char* __lsan_default_suppressions() { return "leak:libgmsh.so\nleak:libTKernel.so\n"; }
+extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() { return "leak:libgmsh.so\nleak:libTKernel.so\n"; }
 
 namespace solspace::fem {
 namespace {

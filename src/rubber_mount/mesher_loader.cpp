@@ -13,6 +13,11 @@
 #include "mount_mesh_gmsh.hpp"
 #include "solspace/fem/error.hpp"
 
+// gmsh's own leaks (see src/fem/gmsh_session.cpp), for LeakSanitizer, which
+// reads this from the program: the plugin's copy is hidden.
+extern "C" const char* __lsan_default_suppressions();
+extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() { return "leak:libgmsh.so\nleak:libTKernel.so\n"; }
+
 namespace solspace::rubber_mount {
 namespace fs = std::filesystem;
 
