@@ -253,5 +253,44 @@ TEST(ClusterCli, AKilledRankEndsTheRunAndARerunComputesOnlyWhatWasLost) {
   EXPECT_EQ(read_file(dir / "a.csv"), read_file(dir / "b.csv"));
 }
 
+// The same with a workflow: `run --resume` after the kill computes only the
+// designs that the run's own store (OUTDIR/evaluations.sqlite) lacks.
+TEST(ClusterCli, AKilledRankThenRunResumeComputesOnlyWhatWasLost) {
+  test::TempDir dir;
+  const auto logs = dir / "logs";
+  const std::string workflow = "[workflow]\nseed = 3\n[[workflow.step]]\nkind = \"sample\"\nn = 40\n";
+  const auto p = dir.write("p.toml", problem(logs, 0.15, 1, workflow, "ok"));
+  const auto out = dir / "out";
+  const auto store = out / "evaluations.sqlite";
+  {
+    test::CliProcess run(SOLSPACE_MPIEXEC, mpirun_args(2, {"run", p.string(), "-o", out.string(), "--threads", "2"}));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    int worker = -1;
+    while ((worker < 0 || log_lines(logs / "log").size() < 12) && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (worker < 0) worker = rank_process(run.pid(), 1);
+    }
+    ASSERT_GT(worker, 0) << "no process of rank 1 under mpirun " << run.pid();
+    ::kill(worker, SIGKILL);
+    const int code = run.wait(60);
+    EXPECT_NE(code, 0) << run.err();
+    EXPECT_NE(code, -1) << "the run did not end within 60 s of the kill";
+  }
+  const std::size_t computed = test::wait_until_steady([&] { return log_lines(logs / "log").size(); });
+  ASSERT_GE(computed, 12u);
+  ASSERT_LT(computed, 40u) << "the run ended before it was killed";
+  const long long kept = stored(store);
+  EXPECT_LE(kept, static_cast<long long>(computed));
+  EXPECT_GE(kept + 4, static_cast<long long>(computed));
+
+  const auto resumed = run_mpi(2, {"run", p.string(), "-o", out.string(), "--resume", "--threads", "2"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_EQ(log_lines(logs / "log").size(), computed + 40 - static_cast<std::size_t>(kept));
+  EXPECT_EQ(stored(store), 40);
+  const auto clean = run_cli({"run", p.string(), "-o", (dir / "clean").string()});
+  ASSERT_EQ(clean.exit_code, 0) << clean.err;
+  EXPECT_EQ(read_file(out / "01-sample" / "samples.csv"), read_file(dir / "clean" / "01-sample" / "samples.csv"));
+}
+
 }  // namespace
 }  // namespace solspace
