@@ -211,6 +211,28 @@ int rank_process(int parent, int rank) {
 
 // kill -9 of the worker rank: the run ends, the store keeps every chunk that
 // came back, and a rerun on two ranks computes only the rest.
+// Runs `args` on 2 ranks, kills rank 1's process once the simulator has
+// logged 12 designs (at most 30 s), and checks that the run then ends with an
+// error. Returns the designs the simulator logged in all, once the simulators
+// running at the kill have finished theirs (unstored).
+std::size_t kill_rank_1(const std::vector<std::string>& args, const fs::path& log) {
+  {
+    test::CliProcess run(SOLSPACE_MPIEXEC, mpirun_args(2, args));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    int worker = -1;
+    while ((worker < 0 || log_lines(log).size() < 12) && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (worker < 0) worker = rank_process(run.pid(), 1);
+    }
+    EXPECT_GT(worker, 0) << "no process of rank 1 under mpirun " << run.pid();
+    if (worker > 0) ::kill(worker, SIGKILL);
+    const int code = run.wait(60);
+    EXPECT_NE(code, 0) << run.err();
+    EXPECT_NE(code, -1) << "the run did not end within 60 s of the kill";
+  }
+  return test::wait_until_steady([&] { return log_lines(log).size(); });
+}
+
 TEST(ClusterCli, AKilledRankEndsTheRunAndARerunComputesOnlyWhatWasLost) {
   test::TempDir dir;
   const auto logs = dir / "logs";
@@ -218,22 +240,7 @@ TEST(ClusterCli, AKilledRankEndsTheRunAndARerunComputesOnlyWhatWasLost) {
   const auto store = dir / "e.sqlite";
   const std::vector<std::string> sample = {"sample", p.string(), "-n", "40", "--threads", "2", "--store", store.string(),
                                            "-o", (dir / "a.csv").string()};
-  {
-    test::CliProcess run(SOLSPACE_MPIEXEC, mpirun_args(2, sample));
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    int worker = -1;
-    while ((worker < 0 || log_lines(logs / "log").size() < 12) && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      if (worker < 0) worker = rank_process(run.pid(), 1);
-    }
-    ASSERT_GT(worker, 0) << "no process of rank 1 under mpirun " << run.pid();
-    ::kill(worker, SIGKILL);
-    const int code = run.wait(60);
-    EXPECT_NE(code, 0) << run.err();
-    EXPECT_NE(code, -1) << "the run did not end within 60 s of the kill";
-  }
-  // The simulators running at the kill finish their designs (0.15 s), unstored.
-  const std::size_t computed = test::wait_until_steady([&] { return log_lines(logs / "log").size(); });
+  const std::size_t computed = kill_rank_1(sample, logs / "log");
   ASSERT_GE(computed, 12u);
   ASSERT_LT(computed, 40u) << "the run ended before it was killed";
   const long long kept = stored(store);
@@ -262,21 +269,7 @@ TEST(ClusterCli, AKilledRankThenRunResumeComputesOnlyWhatWasLost) {
   const auto p = dir.write("p.toml", problem(logs, 0.15, 1, workflow, "ok"));
   const auto out = dir / "out";
   const auto store = out / "evaluations.sqlite";
-  {
-    test::CliProcess run(SOLSPACE_MPIEXEC, mpirun_args(2, {"run", p.string(), "-o", out.string(), "--threads", "2"}));
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    int worker = -1;
-    while ((worker < 0 || log_lines(logs / "log").size() < 12) && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      if (worker < 0) worker = rank_process(run.pid(), 1);
-    }
-    ASSERT_GT(worker, 0) << "no process of rank 1 under mpirun " << run.pid();
-    ::kill(worker, SIGKILL);
-    const int code = run.wait(60);
-    EXPECT_NE(code, 0) << run.err();
-    EXPECT_NE(code, -1) << "the run did not end within 60 s of the kill";
-  }
-  const std::size_t computed = test::wait_until_steady([&] { return log_lines(logs / "log").size(); });
+  const std::size_t computed = kill_rank_1({"run", p.string(), "-o", out.string(), "--threads", "2"}, logs / "log");
   ASSERT_GE(computed, 12u);
   ASSERT_LT(computed, 40u) << "the run ended before it was killed";
   const long long kept = stored(store);
