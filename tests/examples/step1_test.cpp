@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <numbers>
-#include <regex>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "cli.hpp"
 
@@ -39,17 +43,35 @@ double largest_box_area() {
   return best;
 }
 
+// The interval printed on the line "NAME   in [LO, HI]" (NaN, NaN when there is none).
+// Parsed by hand: GCC 12 warns inside std::regex at the sanitizer build's -O1.
+std::pair<double, double> printed_interval(const std::string& out, const std::string& name) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    const auto start = line.find_first_not_of(' ');
+    if (start == std::string::npos || line.compare(start, name.size(), name) != 0) continue;
+    const auto open = line.find("in [", start + name.size());
+    if (open == std::string::npos || line.find_first_not_of(' ', start + name.size()) != open) continue;
+    const char* p = line.c_str() + open + 4;
+    char* end = nullptr;
+    const double lo = std::strtod(p, &end);
+    if (end == p || *end != ',') continue;
+    const double hi = std::strtod(end + 1, &end);
+    if (*end != ']') continue;
+    return {lo, hi};
+  }
+  return {nan, nan};
+}
+
 TEST(ExampleStep1, PrintsAnAdmissibleBoxNearTheLargestOne) {
   const auto r = solspace::test::run_program(std::string(SOLSPACE_BINARY_DIR) + "/bin/examples/step-1", {});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("no violation found"), std::string::npos) << r.out;
 
-  std::smatch m;
-  const std::regex k_line(R"(k\s+in \[([0-9.e+-]+), ([0-9.e+-]+)\])"), zeta_line(R"(zeta\s+in \[([0-9.e+-]+), ([0-9.e+-]+)\])");
-  ASSERT_TRUE(std::regex_search(r.out, m, k_line)) << r.out;
-  const double k_lo = std::stod(m[1]), k_hi = std::stod(m[2]);
-  ASSERT_TRUE(std::regex_search(r.out, m, zeta_line)) << r.out;
-  const double z_lo = std::stod(m[1]), z_hi = std::stod(m[2]);
+  const auto [k_lo, k_hi] = printed_interval(r.out, "k");
+  const auto [z_lo, z_hi] = printed_interval(r.out, "zeta");
+  ASSERT_TRUE(k_lo < k_hi && z_lo < z_hi) << r.out;
 
   // Admissible: the worst corners meet the requirements (print precision: 6 digits).
   EXPECT_LE(transmissibility(k_hi, z_hi), 0.3 * (1 + 1e-5));
