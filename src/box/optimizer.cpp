@@ -58,11 +58,6 @@ class Run : BoxRunBase {
   std::size_t left() const { return budget_ > used() + held_back_ ? budget_ - used() - held_back_ : 0; }
   // Of the space the box may span: fixed variables (zero width) do not count.
   double volume_fraction(const Box& b) const { return b.volume_fraction(space_); }
-  std::size_t free_dims() const {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < dims_; ++i) n += space_.width(i) > 0.0;
-    return n;
-  }
   // The geometric-mean edge relative to the design space, over the weighted free variables.
   double mean_log_edge(const Box& b) const {
     double s = 0.0, w = 0.0;
@@ -118,7 +113,7 @@ class Run : BoxRunBase {
     if (quick) {
       w.max_corners = std::min<std::size_t>(w.max_corners, 64);
       w.local_starts = std::min<std::size_t>(w.local_starts, 1);
-      w.local_evaluations = std::max<std::size_t>(1, (w.local_evaluations ? w.local_evaluations : 20 * (free_dims() + 1)) / 2);
+      w.local_evaluations = std::max<std::size_t>(1, (w.local_evaluations ? w.local_evaluations : 20 * (free_dims_ + 1)) / 2);
     }
     w.seed = derive_seed(options_.seed, kSearchStream + result_.searches);
     if (options_.refine) w.critical_designs = std::min<std::size_t>(dims_, 8);

@@ -24,6 +24,7 @@ BoxRunBase::BoxRunBase(const Problem& problem, Evaluator& evaluator, const BoxOp
     space_.set(i, v, v);
     trim_settings_.frozen[i] = true;
   }
+  for (std::size_t i = 0; i < dims_; ++i) free_dims_ += space_.width(i) > 0.0;
   for (const auto& [name, w] : options.min_widths) trim_settings_.min_widths[*problem.variable_index(name)] = w;
   for (const auto& [name, w] : options.weights) trim_settings_.weights[*problem.variable_index(name)] = w;
 }

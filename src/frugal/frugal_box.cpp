@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -44,10 +45,17 @@ constexpr double kPoolMargin = 0.15;
 // The start's neighbourhood in the first sample: this share of each range on each side.
 constexpr double kStartNeighbourhood = 0.1;
 
+// The indices of `values`, smallest first (stable: ties keep their order).
+std::vector<std::size_t> ascending_order(const std::vector<double>& values) {
+  std::vector<std::size_t> order(values.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  return order;
+}
+
 class FrugalRun : BoxRunBase {
  public:
   FrugalRun(const Problem& problem, Evaluator& evaluator, const BoxOptions& options) : BoxRunBase(problem, evaluator, options) {
-    for (std::size_t i = 0; i < dims_; ++i) free_dims_ += space_.width(i) > 0.0;
     budget_ = options.budget_for(dims_);
     const FrugalOptions& f = options.frugal;
     // Not the thread count: the box must not depend on it (set batch to the workers of a cluster).
@@ -125,7 +133,6 @@ class FrugalRun : BoxRunBase {
   bool statement();
   BoxResult finish();
 
-  std::size_t free_dims_ = 0;
   std::size_t budget_ = 0, batch_ = 0, initial_ = 0, gp_points_ = 0;
   std::vector<double> start_design_;
   bool global_done_ = false;
@@ -222,11 +229,10 @@ std::size_t FrugalRun::gp_guided_start() {
                                    derive_seed(options_.seed, kGuidedStartStream + 2 * draw + 1));
     Matrix mean, sd;
     gps.predict(pool, mean, sd);
-    std::vector<double> upper(static_cast<std::size_t>(pool.rows()));
-    for (Eigen::Index k = 0; k < pool.rows(); ++k) upper[static_cast<std::size_t>(k)] = (mean.row(k) + sd.row(k)).minCoeff();
-    std::vector<std::size_t> order(upper.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return upper[a] > upper[b]; });
+    // Largest upper bound first: ascending in its negative.
+    std::vector<double> minus_upper(static_cast<std::size_t>(pool.rows()));
+    for (Eigen::Index k = 0; k < pool.rows(); ++k) minus_upper[static_cast<std::size_t>(k)] = -(mean.row(k) + sd.row(k)).minCoeff();
+    std::vector<std::size_t> order = ascending_order(minus_upper);
     order.resize(std::min(order.size(), batch_));
     Matrix x(static_cast<Eigen::Index>(order.size()), static_cast<Eigen::Index>(dims_));
     for (std::size_t k = 0; k < order.size(); ++k) x.row(static_cast<Eigen::Index>(k)) = pool.row(static_cast<Eigen::Index>(order[k]));
@@ -303,10 +309,11 @@ Matrix FrugalRun::acquisitions(const MarginGps& gps, const BoxResult& gp_result)
   // Apart from each other by this much (a tenth of the box's scaled diagonal),
   // and not already evaluated.
   constexpr double kSpread = 0.1;
+  const std::vector<std::size_t> evaluated = archive_.inside(box);
   auto known = [&](std::span<const double> x) {
     for (const auto& p : picks)
       if (scaled_distance(p, x) < kSpread) return true;
-    for (auto i : archive_.inside(box))
+    for (auto i : evaluated)
       if (scaled_distance(archive_.design(i), x) < 1e-6) return true;
     return false;
   };
@@ -334,11 +341,8 @@ Matrix FrugalRun::acquisitions(const MarginGps& gps, const BoxResult& gp_result)
     mean.row(k).minCoeff(&r);
     u[static_cast<std::size_t>(k)] = std::fabs(mean(k, r)) / std::max(sd(k, r), 1e-300);
   }
-  std::vector<std::size_t> order(u.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return u[a] < u[b]; });
   std::vector<double> x(dims_);
-  for (auto k : order) {
+  for (auto k : ascending_order(u)) {
     if (picks.size() >= batch_) break;
     for (std::size_t i = 0; i < dims_; ++i) x[i] = pool(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i));
     if (!known(x)) picks.push_back(x);
@@ -424,8 +428,8 @@ bool FrugalRun::certify() {
 bool FrugalRun::statement() {
   const auto t = Clock::now();
   const std::size_t e0 = used();
+  const std::size_t n = std::min(statement_size(), left());  // the size for this, the next statement
   ++statements_;
-  const std::size_t n = std::min(samples_for_statement(options_.target_purity, required_probability(options_.confidence, statements_)), left());
   std::size_t good = 0;
   if (n > 0) {
     const Matrix x = sample_box(SamplingMethod::monte_carlo, box_, n, derive_seed(options_.seed, kStatementStream + statements_));

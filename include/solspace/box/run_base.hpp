@@ -37,6 +37,7 @@ class BoxRunBase {
   DesignArchive archive_;           // every design this run evaluated, with its margins
   std::size_t evaluations_before_;  // the evaluator's count when the run began (see used())
   Box space_;                       // the design space with fixed variables collapsed
+  std::size_t free_dims_ = 0;       // the variables of non-zero width in space_
   TrimSettings trim_settings_;      // fixed variables, minimum widths and weights by index
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
