@@ -123,7 +123,7 @@ int run_box(const BoxCliOptions& o) {
   return 0;
 }
 
-SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified or probabilistic) and its component requirements", 40,
+SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified, probabilistic or frugal) and its component requirements", 40,
                   [](CLI::App& sub) {
   auto o = std::make_shared<BoxCliOptions>();
   sub.add_option("PROBLEM", o->problem, "problem file (TOML)")->required();
