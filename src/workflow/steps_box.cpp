@@ -1,5 +1,5 @@
 // The box steps:
-//   box           the largest solution box, certified or probabilistic, on the
+//   box           the largest solution box, certified, probabilistic or frugal, on the
 //                 model (or on the latest surrogate, then verify on the model);
 //   verify        the computed box (or a named [box.NAME]) checked on the model
 //                 with a fresh sample and a worst-case search;
@@ -243,7 +243,7 @@ StepResult run_verify_boxes(StepContext& ctx) {
 
 StepKind box_step() {
   return {"box",
-          "compute the largest solution box (certified or probabilistic) and its component requirements",
+          "compute the largest solution box (certified, probabilistic or frugal) and its component requirements",
           box_step_keys(),
           [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
             read_box_step(s, lp.problem);
