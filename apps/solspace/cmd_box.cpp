@@ -84,7 +84,7 @@ BoxOptions box_options(const BoxCliOptions& o, const Problem& p) {
 
 // The compensation space: the box of the early variables, each early design
 // with a good late value (docs/solution-compensation.md).
-int run_compensated_box(const BoxCliOptions& o, const LoadedProblem& lp, std::size_t late) {
+int run_compensated_box(const BoxCliOptions& o, const LateSearchOptions& search, const LoadedProblem& lp, std::size_t late) {
   const Problem& full = lp.problem;
   const Variable& lv = full.variables[late];
   for (const auto& f : o.fix)
@@ -95,20 +95,20 @@ int run_compensated_box(const BoxCliOptions& o, const LoadedProblem& lp, std::si
   std::optional<Box> start_box;
   if (!o.start_box.empty()) start_box = read_box_file(early, o.start_box);
   const EvaluatorOptions eo = command_evaluator_options(lp, o.threads, "");
-  const CompensationResult r = compensated_box(full, lp.model, bo, o.late.search, eo, start_box);
+  const CompensationResult r = compensated_box(full, lp.model, bo, search, eo, start_box);
 
-  const CompensatedModel checker(full, lp.model, late, o.late.search);
+  const CompensatedModel checker(full, lp.model, late, search);
   Evaluator ev(Model(checker), eo);
   BoxOutputs out;
   out.box_file = o.output;
   out.requirements_file = o.table.empty() ? default_table_path(o.output) : o.table;
   out.space_samples = bo.mode == BoxMode::frugal && !o.space_samples_given ? 0 : o.space_samples;
-  out.extra["late"] = compensation_json(full, r, o.late.search);
+  out.extra["late"] = compensation_json(full, r, search);
   const std::optional<RetainedSpace> retained = write_box_outputs(early, ev, r.box, bo, out).retained;
 
   fmt::print("{}\n", r.box.FullReport());
   fmt::print("late variable {}: chosen per early design by a search over [{}, {}] {} ({} grid values, resolution {:g} of the range)\n",
-             lv.name, fmt_num(lv.lower), fmt_num(lv.upper), lv.unit, o.late.search.grid, o.late.search.tolerance);
+             lv.name, fmt_num(lv.lower), fmt_num(lv.upper), lv.unit, search.grid, search.tolerance);
   fmt::print("evaluations: {} early designs, {} of the model (the late searches)\n", r.box.evaluations, r.model_evaluations);
   fmt::print("at the box centre the admissible {}: {}\n", lv.name, intervals_text(r.centre_intervals, lv.unit));
   fmt::print("Component requirements (early variables):\n{}\n", requirements_text(early, r.box.box));
@@ -123,7 +123,8 @@ int run_compensated_box(const BoxCliOptions& o, const LoadedProblem& lp, std::si
 
 int run_box(const BoxCliOptions& o) {
   LoadedProblem lp = load(o.problem);
-  if (const auto late = resolve_late(lp.problem, o.late)) return run_compensated_box(o, lp, *late);
+  LateCliOptions late_options = o.late;
+  if (const auto late = resolve_late(lp.problem, late_options)) return run_compensated_box(o, late_options.search, lp, *late);
   const Problem& p = lp.problem;
   BoxOptions bo = box_options(o, p);
   std::optional<Box> start_box;
@@ -192,6 +193,8 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified, probabili
                    "frugal mode: the first space-filling sample (default: 4 x (variables + 1))", 2)
       ->each(frugal_given("--frugal-initial"));
   sub.add_option("--seed", o->box.seed, "random seed")->default_str(fmt::format("{}", o->box.seed));
+  sub.add_option("--margin-reserve", o->box.margin_reserve, "certify against the requirements tightened by this many normalised margin units, room for model noise (default 0)");
+  add_count_option(sub, "--max-corners", o->box.worst_case.max_corners, "worst-case search: every corner when there are at most this many, else this many and a descent (default 256)", 1);
   add_count_option(sub, "--budget", o->box.max_evaluations, "evaluation budget (default: 3000 + 1000 x variables; frugal: 1000 + 100 x variables)", 1);
   add_count_option(sub, "--samples-per-iteration", o->box.samples_per_iteration,
                    "designs sampled per iteration (default: max(100, 10 x variables))", 1);

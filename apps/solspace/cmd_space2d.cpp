@@ -8,6 +8,7 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "solspace/box/optimizer.hpp"
+#include "solspace/compensation/compensation.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/json.hpp"
 #include "solspace/frugal/frugal_box.hpp"
@@ -41,6 +42,9 @@ int run_space2d(const Space2dCliOptions& o) {
   // Refused before any evaluation, not after the start box's.
   if (so.box.mode == BoxMode::frugal) throw InputError("--mode: 2-D solution spaces have no frugal mode; use certified or probabilistic");
   if (auto e = so.box.Validate(p)) throw InputError(flag_for_key(e->key, {}) + ": " + e->message);
+  if (const auto late = late_variable(p))
+    fmt::print(stderr, "note: {} is marked late; the 2-D space gives it an interval (`solspace box` computes its compensation space)\n",
+               p.variables[*late].name);
   Evaluator ev(lp.model, command_evaluator_options(lp, o.threads, ""));
   Box start;
   if (!o.start_box.empty()) {
@@ -77,6 +81,8 @@ SOLSPACE_COMMAND({"space2d", "Compute a 2-D solution space: polygons for the [[s
   sub.add_option("--mode", o->mode, "certified (a worst-case search finds no bad design) or probabilistic")->default_str(o->mode);
   sub.add_option("--seed", o->space.box.seed, "random seed")->default_str("1");
   add_count_option(sub, "--budget", o->space.box.max_evaluations, "evaluations of the 2-D phase (default: 3000 + 1000 x variables)", 1);
+  sub.add_option("--margin-reserve", o->space.box.margin_reserve, "certify against the requirements tightened by this many normalised margin units, room for model noise (default 0)");
+  add_count_option(sub, "--max-corners", o->space.box.worst_case.max_corners, "worst-case search: every corner when there are at most this many, else this many and a descent (default 256)", 1);
   add_count_option(sub, "--box-budget", o->box_budget, "evaluations of the start box (default: the box optimiser's)", 1);
   add_count_option(sub, "--samples-per-iteration", o->space.box.samples_per_iteration,
                    "designs sampled per iteration (default: max(100, 10 x variables))", 1);

@@ -14,6 +14,10 @@ void add_late_options(CLI::App& sub, LateCliOptions& o) {
   sub.add_option("--late-grid", o.search.grid, "late search: values evaluated evenly over the late range")
       ->default_str(fmt::format("{}", o.search.grid))
       ->each([&o](const std::string&) { o.grid_given = true; });
+  sub.add_option("--late-stop", o.stop_name,
+                 "late search: first-good (stop the grid at the first good value) or best (the whole grid, its best value)")
+      ->default_str(std::string(to_string(o.search.stop)))
+      ->each([&o](const std::string&) { o.stop_given = true; });
   sub.add_option("--late-tolerance", o.search.tolerance,
                  "late search: refinement around the best grid value, as a share of the late range")
       ->default_str(fmt::format("{}", o.search.tolerance))
@@ -52,14 +56,24 @@ void late_from_box_file(const std::string& path, const Problem& problem, LateCli
     if (!late["grid"].is_number_unsigned()) throw InputError(fmt::format("{}: late.grid: expected a count", path));
     o.search.grid = late["grid"].get<std::size_t>();
   }
+  if (!o.stop_given && late.contains("stop")) {
+    const auto stop = late["stop"].is_string() ? late_stop_from_string(late["stop"].get<std::string>()) : std::nullopt;
+    if (!stop) throw InputError(fmt::format("{}: late.stop: expected \"first-good\" or \"best\"", path));
+    o.search.stop = *stop;
+  }
   if (!o.tolerance_given && late.contains("tolerance")) {
     if (!late["tolerance"].is_number()) throw InputError(fmt::format("{}: late.tolerance: expected a number", path));
     o.search.tolerance = late["tolerance"].get<double>();
   }
 }
 
-std::optional<std::size_t> resolve_late(Problem& problem, const LateCliOptions& o) {
+std::optional<std::size_t> resolve_late(Problem& problem, LateCliOptions& o) {
   if (o.plain && !o.late.empty()) throw InputError("--plain and --late exclude each other");
+  if (o.stop_given) {
+    const auto stop = late_stop_from_string(o.stop_name);
+    if (!stop) throw InputError(fmt::format("--late-stop: must be first-good or best; found '{}'", o.stop_name));
+    o.search.stop = *stop;
+  }
   if (const auto e = o.search.Validate()) throw InputError(flag_for_key(e->key, {}) + ": " + e->message);
   if (o.plain) {
     for (auto& v : problem.variables) v.late = false;

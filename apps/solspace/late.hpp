@@ -17,11 +17,13 @@ struct LateCliOptions {
   bool plain = false; // --plain: ignore the file's late variable
   LateSearchOptions search;
   bool grid_given = false, tolerance_given = false;  // --late-grid, --late-tolerance on the command line
+  std::string stop_name;                             // --late-stop, checked by resolve_late()
+  bool stop_given = false;
 };
 
 void add_late_options(CLI::App& sub, LateCliOptions& o);
 // Makes `problem` hold the command's late variable (or none) and returns its index.
-std::optional<std::size_t> resolve_late(Problem& problem, const LateCliOptions& o);
+std::optional<std::size_t> resolve_late(Problem& problem, LateCliOptions& o);
 // verify: a box file's "late" field (a compensation box) names the late
 // variable and the search settings it was computed with (flags given on the
 // command line win). Without one, a box that gives the late variable an

@@ -26,7 +26,32 @@ std::size_t argmax(const std::vector<double>& v) {
   return static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());  // the first of ties
 }
 
+// The grid's indices coarse to fine: both ends (upper first), then the
+// midpoints of the gaps left, breadth first (9 values: 8 0 4 2 6 1 3 5 7). A
+// fixed order, so that the choice does not depend on what ran before.
+std::vector<std::size_t> coarse_to_fine(std::size_t n) {
+  std::vector<std::size_t> order = {n - 1, 0};
+  std::vector<std::pair<std::size_t, std::size_t>> gaps = {{0, n - 1}};
+  for (std::size_t k = 0; k < gaps.size(); ++k) {
+    const auto [lo, hi] = gaps[k];
+    if (hi - lo < 2) continue;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    order.push_back(mid);
+    gaps.push_back({lo, mid});
+    gaps.push_back({mid, hi});
+  }
+  return order;
+}
+
 }  // namespace
+
+std::string_view to_string(LateStop s) { return s == LateStop::best ? "best" : "first-good"; }
+
+std::optional<LateStop> late_stop_from_string(std::string_view name) {
+  if (name == "first-good") return LateStop::first_good;
+  if (name == "best") return LateStop::best;
+  return std::nullopt;
+}
 
 std::optional<OptionError> LateSearchOptions::Validate() const {
   if (grid < 2) return OptionError{"late_grid", "must be at least 2 (both ends of the late range)"};
@@ -80,24 +105,38 @@ double LateSearch::worst_margin(const EvaluationBatch& b, std::size_t i) const {
 LateChoice LateSearch::choose(std::span<const double> early) const {
   LateChoice c;
   const std::vector<double> lates = grid_values(range_, options_.grid);
-  const EvaluationBatch grid = evaluate(early, lates);
-  c.evaluations = lates.size();
-  std::vector<double> margins(lates.size());
-  for (std::size_t i = 0; i < lates.size(); ++i) margins[i] = worst_margin(grid, i);
-  const std::size_t k = argmax(margins);
-  if (margins[k] == -kInf) {
-    c.failed = true;
-    c.error = fmt::format("every late value evaluated failed ({} values of {}); the first: {}", lates.size(),
-                          evaluator_->model().input_names()[late_], grid.errors[0]);
-    return c;
-  }
   auto keep = [&c](double late, double margin, const EvaluationBatch& b, std::size_t i) {
     c.late = late;
     c.worst_margin = margin;
     const auto row = b.values.row(static_cast<Eigen::Index>(i));
     c.values.assign(row.begin(), row.end());
   };
-  keep(lates[k], margins[k], grid, k);
+  // Each grid value's evaluation: one batch for LateStop::best, else one
+  // value at a time, coarse to fine, up to the first good one.
+  std::vector<EvaluationBatch> batches;
+  std::vector<std::pair<std::size_t, std::size_t>> at(lates.size());  // grid index -> (batch, row)
+  std::vector<double> margins(lates.size(), -kInf);
+  if (options_.stop == LateStop::best) {
+    batches.push_back(evaluate(early, lates));
+    c.evaluations = lates.size();
+    for (std::size_t i = 0; i < lates.size(); ++i) at[i] = {0, i}, margins[i] = worst_margin(batches[0], i);
+  } else {
+    for (const std::size_t i : coarse_to_fine(lates.size())) {
+      batches.push_back(evaluate(early, {lates[i]}));
+      ++c.evaluations;
+      at[i] = {batches.size() - 1, 0};
+      margins[i] = worst_margin(batches.back(), 0);
+      if (margins[i] >= 0.0) break;
+    }
+  }
+  const std::size_t k = argmax(margins);
+  if (margins[k] == -kInf) {
+    c.failed = true;
+    c.error = fmt::format("every late value evaluated failed ({} values of {}); the first evaluated: {}", lates.size(),
+                          evaluator_->model().input_names()[late_], batches[0].errors[0]);
+    return c;
+  }
+  keep(lates[k], margins[k], batches[at[k].first], at[k].second);
 
   // No good grid value: refine the best one's bracket by golden section on
   // the worst margin (a local search; it stops at the first good value).
@@ -272,7 +311,9 @@ CompensationResult compensated_box(const Problem& problem, const Model& model, c
   r.late = *late;
   r.early = early_problem(problem, *late);
   if (const auto e = options.Validate(r.early)) throw InputError(e->text());
-  const CompensatedModel compensated(problem, model, *late, late_options);
+  // The late search decides "good" on the requirements the box is certified
+  // against: with the reserve (compute_box tightens the early problem's alike).
+  const CompensatedModel compensated(with_margin_reserve(problem, options.margin_reserve), model, *late, late_options);
   evaluator_options.store.reset();
   Evaluator ev(Model(compensated), std::move(evaluator_options));
   r.box = compute_box(r.early, ev, options, start_box);
@@ -299,6 +340,7 @@ nlohmann::ordered_json compensation_json(const Problem& problem, const Compensat
           {"unit", v.unit},
           {"range", {v.lower, v.upper}},
           {"grid", late_options.grid},
+          {"stop", to_string(late_options.stop)},
           {"tolerance", late_options.tolerance},
           {"interval_grid", late_options.interval_grid},
           {"early_designs", result.box.evaluations},
@@ -308,22 +350,31 @@ nlohmann::ordered_json compensation_json(const Problem& problem, const Compensat
           {"interval_evaluations", result.interval_evaluations}};
 }
 
-double projected_volume_fraction(const Problem& problem, std::size_t late, const Box& plain_box) {
-  const Problem early = early_problem(problem, late);
+Box early_box(const Box& plain_box, std::size_t late) {
   std::vector<double> lo = plain_box.lower(), hi = plain_box.upper();
   lo.erase(lo.begin() + static_cast<std::ptrdiff_t>(late));
   hi.erase(hi.begin() + static_cast<std::ptrdiff_t>(late));
-  return Box(lo, hi).volume_fraction(early.design_space());
+  return Box(lo, hi);
+}
+
+double projected_volume_fraction(const Problem& problem, std::size_t late, const Box& plain_box) {
+  return early_box(plain_box, late).volume_fraction(early_problem(problem, late).design_space());
 }
 
 const std::vector<std::string>& late_search_keys() {
-  static const std::vector<std::string> keys = {"late_grid", "late_tolerance", "late_interval_grid"};
+  static const std::vector<std::string> keys = {"late_grid", "late_stop", "late_tolerance", "late_interval_grid"};
   return keys;
 }
 
 LateSearchOptions read_late_search_options(const TomlReader& table) {
   LateSearchOptions o;
   o.grid = table.count("late_grid", o.grid, 2, 100000);
+  if (table.has("late_stop")) {
+    const std::string name = table.string_or("late_stop", "");
+    const auto stop = late_stop_from_string(name);
+    if (!stop) table.fail("late_stop", fmt::format("must be \"first-good\" or \"best\"; found \"{}\"", name));
+    o.stop = *stop;
+  }
   o.interval_grid = table.count("late_interval_grid", o.interval_grid, 2, 100000);
   o.tolerance = table.number_or("late_tolerance", o.tolerance);
   if (const auto e = o.Validate()) table.fail(e->key, e->message);

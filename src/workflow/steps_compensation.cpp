@@ -4,6 +4,7 @@
 // the true model (every sampled early design must have a good late value),
 // and the comparison with the latest box step's box projected onto the
 // early variables.
+#include <algorithm>
 #include <chrono>
 
 #include <fmt/format.h>
@@ -24,13 +25,12 @@ namespace {
 
 // The verification's seed stream, apart from the optimiser's.
 constexpr std::uint64_t kVerifyStream = 1;
-constexpr std::size_t kDefaultVerifySamples = 1000;
 
 std::vector<std::string> compensation_step_keys() {
   std::vector<std::string> keys = box_option_keys();
   const auto& late = late_search_keys();
   keys.insert(keys.end(), late.begin(), late.end());
-  keys.insert(keys.end(), {"late", "verify_samples", "verify_search"});
+  keys.insert(keys.end(), {"late", "verify_samples", "verify_search", "start"});
   return keys;
 }
 
@@ -49,17 +49,25 @@ struct Settings {
   std::size_t late = 0;
   BoxOptions box;
   LateSearchOptions search;
-  std::size_t verify_samples = kDefaultVerifySamples;
+  std::size_t verify_samples = kStepVerifySamples;
   bool verify_search = true;
+  // From the latest box step's box without the late variable (every early
+  // design in it has the box's late interval, so it is a compensation box),
+  // or from a start design the optimiser searches for.
+  bool start_from_box = false;
 };
 
 Settings read_settings(const TomlReader& s, const Problem& p) {
-  Settings st{late_problem(s, p), 0, {}, {}, kDefaultVerifySamples, true};
+  Settings st{late_problem(s, p), 0, {}, {}, kStepVerifySamples, true};
   st.late = *late_variable(st.problem);
   st.box = read_box_options(s, early_problem(st.problem, st.late));
   st.search = read_late_search_options(s);
-  st.verify_samples = s.count("verify_samples", kDefaultVerifySamples, 0, kMaxDesignCount);
+  st.verify_samples = s.count("verify_samples", kStepVerifySamples, 0, kMaxDesignCount);
   st.verify_search = s.boolean_or("verify_search", true);
+  const std::string start = s.string_or("start", "search");
+  if (start != "search" && start != "box")
+    s.fail("start", fmt::format("must be \"search\" (a start design) or \"box\" (the latest box step's box); found \"{}\"", start));
+  st.start_from_box = start == "box";
   return st;
 }
 
@@ -76,7 +84,13 @@ StepResult run_compensation(StepContext& ctx) {
   };
   EvaluatorOptions eo;
   eo.threads = ctx.evaluator.threads();
-  const CompensationResult r = compensated_box(st.problem, ctx.loaded.model, st.box, st.search, eo);
+  std::optional<Box> start_box;
+  if (st.start_from_box) {
+    const FinishedStep* plain = &ctx.latest("box");  // there is one: checked with the settings
+    start_box = early_box(read_box_file(ctx.problem, (plain->dir / "box.json").string()), st.late);
+    ctx.log(fmt::format("  starting from box step '{}' without {}", plain->name, late.name));
+  }
+  const CompensationResult r = compensated_box(st.problem, ctx.loaded.model, st.box, st.search, eo, start_box);
   if (!r.box.start.found)
     throw RuntimeError(fmt::format("no compensation space: {} ({})", r.box.message, r.box.start.detail));
 
@@ -151,7 +165,10 @@ StepKind compensation_step() {
   return {"compensation",
           "the solution-compensation space: a box of the early variables, each early design with a good late value",
           compensation_step_keys(),
-          [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>&) { read_settings(s, lp.problem); },
+          [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
+            if (read_settings(s, lp.problem).start_from_box && std::find(earlier.begin(), earlier.end(), "box") == earlier.end())
+              s.fail("start", "\"box\" needs an earlier 'box' step (the compensation space starts from its box)");
+          },
           run_compensation};
 }
 

@@ -7,6 +7,7 @@
 
 #include "solspace/box/options_file.hpp"
 #include "solspace/box/outputs.hpp"
+#include "solspace/compensation/compensation.hpp"
 #include "solspace/core/box_file.hpp"
 #include "solspace/core/error.hpp"
 #include "solspace/core/json.hpp"
@@ -18,7 +19,6 @@ namespace solspace::workflow {
 namespace {
 
 constexpr std::uint64_t kVerifyStream = 1;
-constexpr std::size_t kDefaultVerifySamples = 2000;
 
 std::vector<std::string> space2d_step_keys() {
   std::vector<std::string> keys = box_option_keys();
@@ -35,13 +35,17 @@ StepResult run_space2d(StepContext& ctx) {
   o.max_vertices = groups.max_vertices;
   o.explore = !ctx.settings.boolean_or("refine_only", false);
   const Box start = read_box_file(p, (ctx.latest("box").dir / "box.json").string());
+  if (const auto late = late_variable(p))  // as the box step: every variable gets a range here
+    ctx.log(fmt::format("  note: {} is marked late; the 2-D space gives it an interval (compensation is the compensation step)",
+                        p.variables[*late].name));
   const Space2dResult r = optimize_space2d(p, ctx.evaluator, groups, o, start);
   Json space = space2d_json(p, r, o);
   space.erase("seconds");  // a timing: run.json has the step's wall time
 
   VerifyOptions vo;
-  vo.samples = ctx.settings.count("verify_samples", kDefaultVerifySamples, 1, kMaxDesignCount);
+  vo.samples = ctx.settings.count("verify_samples", kStepVerifySamples, 1, kMaxDesignCount);
   vo.seed = derive_seed(ctx.seed, kVerifyStream);
+  vo.worst_case.max_corners = o.box.worst_case.max_corners;  // the step's `max_corners`, as in certification
   const Verification v = verify_space(p, ctx.evaluator, r.space, vo);
   Json verification = verification_json(p, v);
   verification.erase("seconds");
@@ -74,7 +78,7 @@ StepKind space2d_step() {
           space2d_step_keys(),
           [](const TomlReader& s, const LoadedProblem& lp, const std::vector<std::string>& earlier) {
             read_box_options(s, lp.problem);
-            s.count("verify_samples", kDefaultVerifySamples, 1, kMaxDesignCount);
+            s.count("verify_samples", kStepVerifySamples, 1, kMaxDesignCount);
             s.boolean_or("refine_only", false);
             require_earlier(s, earlier, "box", "the 2-D space starts from the box of an earlier box step");
             if (read_space_groups(lp.problem).pairs.empty())

@@ -4,6 +4,8 @@
 // `evaluate --late-interval`, and the compensation step against the plain box.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -44,7 +46,9 @@ TEST(CompensationCli, BoxVerifyAndEvaluateWithALateVariable) {
   EXPECT_FALSE(box["variables"].contains("x3"));
   EXPECT_GE(area(box), 0.95 * 2.0);
   EXPECT_EQ(box["late"]["variable"], "x3");
-  EXPECT_GE(box["late"]["model_evaluations"].get<std::size_t>(), 9 * box["late"]["early_designs"].get<std::size_t>());
+  // The late search tries x3 = 1, -1, then 0 first (first-good): the ends are bad off the axis.
+  EXPECT_GE(box["late"]["model_evaluations"].get<std::size_t>(), 3 * box["late"]["early_designs"].get<std::size_t>());
+  EXPECT_EQ(box["late"]["stop"], "first-good");
   ASSERT_EQ(box["late"]["centre_intervals"].size(), 1u);
 
   r = run_cli({"box", kBall, "--plain", "--space-samples", "0", "-q", "-o", plain.string()});
@@ -58,7 +62,7 @@ TEST(CompensationCli, BoxVerifyAndEvaluateWithALateVariable) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const auto v = nlohmann::json::parse(r.out);
   EXPECT_EQ(v["good"], 500);
-  EXPECT_GT(v["late"]["model_evaluations"].get<std::size_t>(), 500u * 9);
+  EXPECT_GE(v["late"]["model_evaluations"].get<std::size_t>(), 500u * 3);
   // verify reads the late variable and the search settings from the box file:
   // a box computed with a 5-point grid is checked with it, --plain on it is an
   // error naming the file, and the plain box is verified as a plain box.
@@ -136,4 +140,24 @@ TEST(CompensationCli, StepSettingsErrorsNameTheKey) {
   r = run_cli({"check", q.string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE((r.out + r.err).find("late_grid"), std::string::npos) << r.out << r.err;
+  // The step's keys are on the 4th line after the problem text.
+  std::string line = ":";
+  line += std::to_string(std::count(text.begin(), text.end(), '\n') + 4);
+  line += ":";
+  const auto stop = tmp.write("s.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nlate_stop = \"fastest\"\n");
+  r = run_cli({"check", stop.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("s.toml" + line), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("late_stop"), std::string::npos) << r.out << r.err;
+  const auto start = tmp.write("t.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nstart = \"plain\"\n");
+  r = run_cli({"check", start.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("t.toml" + line), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("start"), std::string::npos) << r.out << r.err;
+  // start = "box" without a box step before it: an error at the key, before anything runs.
+  const auto nobox = tmp.write("u.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nstart = \"box\"\n");
+  r = run_cli({"check", nobox.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("u.toml" + line), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("needs an earlier 'box' step"), std::string::npos) << r.out << r.err;
 }

@@ -71,8 +71,9 @@ TEST(Compensation, BallEarlyBoxReachesOneAndAHalfTimesTheBestBoxFace) {
     const auto c = r.box.box.corner(m);
     EXPECT_LE(c[0] * c[0] + c[1] * c[1], 1.0 + 1e-9);
   }
-  // The counts: every early design costs at least the grid's evaluations.
-  EXPECT_GE(r.model_evaluations, r.box.evaluations * LateSearchOptions{}.grid);
+  // The counts: the late search tries x3 = 1, -1, then 0 first; the ends are bad
+  // for every early design off the axis, so each costs at least three.
+  EXPECT_GE(r.model_evaluations, 3 * r.box.evaluations);
   // The centre (about 0, 0) admits |x3| <= sqrt(1 - |centre|^2): nearly all of [-1, 1].
   ASSERT_EQ(r.centre_intervals.size(), 1u);
   const double half = std::sqrt(1.0 - r.centre[0] * r.centre[0] - r.centre[1] * r.centre[1]);
@@ -143,7 +144,8 @@ TEST(Compensation, AnEarlyDesignWithoutAGoodLateValueIsBadWithItsBestMargin) {
   EXPECT_EQ(cls.classes[0], DesignClass::bad);
   EXPECT_NEAR(cls.worst_margin[0], -0.62, 1e-12);
   EXPECT_EQ(cls.classes[1], DesignClass::good);
-  EXPECT_EQ(m.model_evaluations(), c.evaluations + LateSearchOptions{}.grid);  // the second design is good on the grid
+  // The second design is good at the third grid value tried: x3 = 1 and -1 are bad, x3 = 0 is good.
+  EXPECT_EQ(m.model_evaluations(), c.evaluations + 3);
 }
 
 TEST(Compensation, FailedLateEvaluationsNeverCountAsGood) {
@@ -189,15 +191,47 @@ TEST(Compensation, TheCompensatedBoxDoesNotDependOnTheThreadCount) {
 }
 
 TEST(Compensation, EveryModelEvaluationIsCounted) {
-  // Good everywhere: each early design costs exactly the grid.
+  // Good everywhere: each early design costs the first grid value (first-good)
+  // or exactly the grid (best).
   const LoadedProblem lp = late_problem("x1 + x2 + x3", 10.0);
   BoxOptions o;
   o.mode = BoxMode::probabilistic;
   o.max_evaluations = 600;
   LateSearchOptions lo;
   lo.grid = 5;
-  const CompensationResult r = compensated_box(lp.problem, lp.model, o, lo, threads(2));
-  EXPECT_EQ(r.model_evaluations, 5 * r.box.evaluations);
+  const CompensationResult first = compensated_box(lp.problem, lp.model, o, lo, threads(2));
+  EXPECT_EQ(first.model_evaluations, first.box.evaluations);
+  lo.stop = LateStop::best;
+  const CompensationResult best = compensated_box(lp.problem, lp.model, o, lo, threads(2));
+  EXPECT_EQ(best.model_evaluations, 5 * best.box.evaluations);
+}
+
+TEST(Compensation, FirstGoodAndBestStopsClassifyEveryEarlyDesignAlike) {
+  // Existence needs one good grid value, so stopping at the first changes the
+  // cost, never the class; the refinement (no good grid value) is the same.
+  const LoadedProblem lp = late_problem("x1^2 + 2 * x2^2 + x3^2 - 0.5 * x1 * x3", 0.8);
+  LateSearchOptions first, best;
+  best.stop = LateStop::best;
+  const LateSearch a = search_of(lp, first), b = search_of(lp, best);
+  std::size_t cost_first = 0, cost_best = 0, good = 0;
+  for (int i = 0; i < 21; ++i)
+    for (int j = 0; j < 21; ++j) {
+      const double early[] = {-1.0 + 0.1 * i, -1.0 + 0.1 * j};
+      const LateChoice ca = a.choose(early), cb = b.choose(early);
+      ASSERT_EQ(ca.good, cb.good) << early[0] << ", " << early[1];
+      if (!ca.good) {
+        EXPECT_EQ(ca.worst_margin, cb.worst_margin);  // the same refinement, the best margin found
+      }
+      if (ca.good) {
+        ++good;
+        EXPECT_GE(ca.worst_margin, 0.0);
+        EXPECT_LE(ca.worst_margin, cb.worst_margin);  // best: the largest grid margin
+      }
+      cost_first += ca.evaluations, cost_best += cb.evaluations;
+    }
+  EXPECT_GT(good, 50u);
+  EXPECT_LT(good, 21u * 21u);
+  EXPECT_LT(cost_first, cost_best);
 }
 
 TEST(Compensation, BadLateSettingsAreClearErrors) {

@@ -31,16 +31,27 @@
 
 namespace solspace {
 
+// When the late search stops on the grid (LateSearchOptions::stop).
+enum class LateStop {
+  first_good,  // "first-good": the grid one value at a time (both ends, then halving), up to the first good one
+  best,        // "best": the whole grid in one batch, and the best of it (the largest worst margin)
+};
+std::string_view to_string(LateStop s);
+std::optional<LateStop> late_stop_from_string(std::string_view name);
+
 struct LateSearchOptions {
   // Late values evaluated evenly over the late range, both ends included.
   std::size_t grid = 9;
+  // Existence needs one good value, so by default the grid stops at the first;
+  // "best" costs the whole grid per early design and reports the best value.
+  LateStop stop = LateStop::first_good;
   // Refinement and interval edges stop when the bracket is narrower than
   // this share of the late range.
   double tolerance = 1e-3;
   // Late values of the grid behind admissible_late_intervals().
   std::size_t interval_grid = 33;
 
-  // Keys as in a file: "late_grid", "late_tolerance", "late_interval_grid".
+  // Keys as in a file: "late_grid", "late_stop", "late_tolerance", "late_interval_grid".
   std::optional<OptionError> Validate() const;
 };
 
@@ -48,7 +59,7 @@ struct LateSearchOptions {
 struct LateChoice {
   bool good = false;    // some late value makes the design good
   bool failed = false;  // every late value evaluated failed; `error` says why
-  double late = 0.0;    // the good late value, or the best (largest worst margin) found
+  double late = 0.0;    // the good late value (the first or the best, LateStop), or the best found
   double worst_margin = -std::numeric_limits<double>::infinity();
   std::vector<double> values;  // the wrapped model's QoIs at `late`
   std::string error;
@@ -167,6 +178,10 @@ CompensationResult compensated_box(const Problem& problem, const Model& model, c
 nlohmann::ordered_json compensation_json(const Problem& problem, const CompensationResult& result,
                                          const LateSearchOptions& late_options);
 nlohmann::ordered_json intervals_json(const std::vector<Interval>& intervals);
+
+// A plain box without the late variable's interval: a compensation box, since
+// every early design in it has the plain box's late interval.
+Box early_box(const Box& plain_box, std::size_t late);
 
 // The plain box (all variables, of `problem`) projected onto the early
 // variables: its volume fraction there, that is its volume fraction with the

@@ -76,6 +76,9 @@ std::vector<std::string> design_names(const TomlReader& settings, std::string_vi
 std::vector<double> resolve_design(const StepContext& ctx, const std::string& name);
 // Checks that a QoI list names existing QoIs.
 std::vector<std::size_t> qoi_indices(const TomlReader& settings, std::string_view key, const Problem& problem);
+// The fresh-sample size of the verification inside the space2d and
+// compensation steps (`verify_samples`), one default for both.
+inline constexpr std::size_t kStepVerifySamples = 1000;
 void require_earlier(const TomlReader& settings, const std::vector<std::string>& earlier, const std::string& kind,
                      const std::string& why);
 
