@@ -548,7 +548,7 @@ BoxResult Run::finish() {
 }  // namespace
 
 BoxOptimizer::BoxOptimizer(const Problem& problem, Evaluator& evaluator, BoxOptions options)
-    : problem_(problem), evaluator_(evaluator), options_(std::move(options)) {
+    : problem_(with_margin_reserve(problem, std::max(0.0, options.margin_reserve))), evaluator_(evaluator), options_(std::move(options)) {
   if (const auto e = options_.Validate(problem)) throw InputError("box options: " + e->text());
   if (options_.mode == BoxMode::frugal)
     throw std::invalid_argument("BoxOptimizer: a frugal box comes from frugal_box() or compute_box() (solspace/frugal/frugal_box.hpp)");

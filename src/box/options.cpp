@@ -57,6 +57,10 @@ std::optional<OptionError> validate_settings(const BoxOptions& o) {
   if (!in_open_unit(o.confidence)) return error("confidence", fmt::format("must lie strictly between 0 and 1, not {}", o.confidence));
   if (!(o.proof_effort >= 0.0)) return error("proof_effort", "must not be negative");
   if (!(o.refine_share >= 0.0 && o.refine_share <= 1.0)) return error("refine_share", "must lie in [0, 1]");
+  if (!(o.margin_reserve >= 0.0 && o.margin_reserve < 1.0))
+    return error("margin_reserve", fmt::format("must lie in [0, 1) (normalised margin units), not {}", o.margin_reserve));
+  if (o.margin_reserve > 0.0 && o.mode == BoxMode::frugal)
+    return error("margin_reserve", "applies to the certified and probabilistic modes, not to frugal");
   return std::nullopt;
 }
 

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "solspace/core/error.hpp"
+
 namespace solspace {
 
 double Requirement::margin(double value) const {
@@ -62,6 +64,18 @@ const NamedBox* Problem::find_box(const std::string& n) const {
   for (const auto& b : boxes)
     if (b.name == n) return &b;
   return nullptr;
+}
+
+Problem with_margin_reserve(const Problem& problem, double reserve) {
+  Problem p = problem;
+  if (reserve == 0.0) return p;
+  for (auto& r : p.requirements) {
+    if (r.max) *r.max -= reserve * r.scale;
+    if (r.min) *r.min += reserve * r.scale;
+    if (r.min && r.max && *r.min > *r.max)
+      throw InputError(fmt::format("{}: requirement {}: a margin reserve of {} leaves no admissible values", problem.origin(), r.id, reserve));
+  }
+  return p;
 }
 
 std::string Problem::origin() const { return source.empty() ? std::string("problem") : source.string(); }

@@ -446,7 +446,7 @@ class Run {
       WorstCaseOptions w = b.worst_case;
       w.seed = derive_seed(b.seed, kSearchStream + round * 7919 + r_.searches);
       ++r_.searches;
-      r_.worst_case = find_worst_in_space(problem_, ev_, map_.from_unit(space_), w, left() - statement_n);
+      r_.worst_case = find_worst_in_space(problem_, ev_, map_.from_unit(space_), w, left() - statement_n, &memo_);
       record(BoxPhase::certify, r_.worst_case.violates ? 0.0 : 1.0, 0.0, r_.worst_case.evaluations);
       if (!r_.worst_case.violates) {
         clean = !r_.worst_case.budget_exhausted;
@@ -471,16 +471,20 @@ class Run {
     const std::size_t reserve = statement_n + b.worst_case.max_corners + 100;
     if (left() <= reserve) return;
     const std::size_t stop_left = left() - static_cast<std::size_t>(b.refine_share * static_cast<double>(left() - reserve));
-    SearchMemo memo(problem_);
     WorstCaseOptions quick = b.worst_case;
     quick.local_starts = 0;  // corners, edges and centre; the full search afterwards looks inside too
     quick.max_corners = std::min<std::size_t>(quick.max_corners, 64);
-    auto feasible = [&](const ProductSpace& t) {
-      // One seed for every trial: the same random corners each time, so the
-      // memo holds all but those a move changed.
+    // A trial is checked on the corners that hold the part it moved (an
+    // interval's end, a polygon's vertex): random corners anywhere would
+    // rarely contain it, and a growth they never see is cut back by the
+    // certification afterwards, at a loss. One seed for every trial.
+    auto feasible = [&](const ProductSpace& t, const CornerFocus& moved) {
       quick.seed = derive_seed(b.seed, kSearchStream + 100000);
       ++r_.searches;
-      const WorstCaseResult w = find_worst_in_space(problem_, ev_, map_.from_unit(t), quick, left() - std::min(left(), stop_left), &memo);
+      CornerFocus focus;
+      for (const auto& [i, u] : moved) focus.emplace_back(i, map_.from_unit(i, u));
+      const WorstCaseResult w =
+          find_worst_in_space(problem_, ev_, map_.from_unit(t), quick, left() - std::min(left(), stop_left), &memo_, focus);
       return !w.violates && !w.budget_exhausted;
     };
     const auto& free = trimmer_.free_intervals();
@@ -494,17 +498,21 @@ class Run {
           if (end == 0) t.box.set_lower(i, std::max(0.0, s.box.lower(i) - step));
           else t.box.set_upper(i, std::min(1.0, s.box.upper(i) + step));
           if (t.box == s.box || left() <= stop_left) continue;
-          if (feasible(t)) s = std::move(t), any = true;
+          if (feasible(t, {{i, end == 0 ? t.box.lower(i) : t.box.upper(i)}})) s = std::move(t), any = true;
         }
       }
       for (std::size_t k = 0; k < s.groups.size(); ++k) {
         s.groups[k].polygon = subdivide_to(s.groups[k].polygon, o_.max_vertices);
         for (std::size_t v = 0; v < s.groups[k].polygon.size() && left() > stop_left; ++v) {
           ProductSpace t = s;
-          t.groups[k].polygon = move_vertex(s.groups[k].polygon, v, step, o_.max_vertices);
-          if (!(polygon_area(t.groups[k].polygon) > polygon_area(s.groups[k].polygon))) continue;
+          const Polygon& p = s.groups[k].polygon;
+          t.groups[k].polygon = move_vertex(p, v, step, o_.max_vertices);
+          if (!(polygon_area(t.groups[k].polygon) > polygon_area(p))) continue;
           t.update_bounds();
-          if (feasible(t)) s = std::move(t), any = true;
+          const Point2 n = vertex_normal(p, v);  // where move_vertex took it (its nearest vertex is held)
+          const CornerFocus moved = {{s.groups[k].x, std::clamp(p[v].x + step * n.x, 0.0, 1.0)},
+                                     {s.groups[k].y, std::clamp(p[v].y + step * n.y, 0.0, 1.0)}};
+          if (feasible(t, moved)) s = std::move(t), any = true;
         }
       }
       return any;
@@ -557,6 +565,10 @@ class Run {
   Space2dResult r_;
   ProductSpace space_;
   std::vector<Point> good_, bad_;
+  // Every search's designs (a deterministic model gives the same margins
+  // again): a search after a cut or a refinement move pays only for the
+  // corners and edges that changed.
+  SearchMemo memo_{problem_};
   std::size_t n_ = 0;
   bool refined_ = false;
   std::size_t e_start_ = ev_.evaluations();
@@ -569,7 +581,9 @@ Space2dResult optimize_space2d(const Problem& problem, Evaluator& evaluator, con
   if (const auto e = options.box.Validate(problem)) throw InputError(e->text());
   if (options.max_vertices < 3) throw InputError("max_vertices: must be at least 3");
   if (start_box.dims() != problem.dims()) throw InputError("space2d: the start box does not match the problem's variables");
-  return Run(problem, evaluator, groups, options, start_box).run();
+  if (const auto e = options.box.Validate(problem)) throw InputError("2-D space options: " + e->text());
+  const Problem tightened = with_margin_reserve(problem, options.box.margin_reserve);
+  return Run(tightened, evaluator, groups, options, start_box).run();
 }
 
 nlohmann::ordered_json space2d_json(const Problem& problem, const Space2dResult& r, const Space2dOptions& o) {

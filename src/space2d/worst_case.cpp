@@ -1,6 +1,7 @@
 // The worst-case search in a product space (space2d/optimizer.hpp).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "../box/local_search.hpp"
@@ -153,6 +154,30 @@ class SpaceSearch {
     return z;
   }
   std::size_t choices(std::size_t c) const { return c < intervals_.size() ? 2 : vertex_shares_[c - intervals_.size()].size(); }
+  // The choice each corner coordinate is held at by `focus`, kNone where free.
+  std::vector<std::size_t> pinned(const CornerFocus& focus) const {
+    std::vector<std::size_t> pin(choice_count(), kNone);
+    auto value = [&focus](std::size_t i) -> std::optional<double> {
+      for (const auto& [v, x] : focus)
+        if (v == i) return x;
+      return std::nullopt;
+    };
+    for (std::size_t k = 0; k < intervals_.size(); ++k) {
+      const std::size_t i = intervals_[k];
+      if (const auto x = value(i)) pin[k] = std::abs(*x - space_.box.upper(i)) < std::abs(*x - space_.box.lower(i)) ? 1 : 0;
+    }
+    for (std::size_t g = 0; g < space_.groups.size(); ++g) {
+      const auto& grp = space_.groups[g];
+      const auto x = value(grp.x), y = value(grp.y);
+      if (!x || !y) continue;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t v = 0; v < grp.polygon.size(); ++v) {
+        const double d = std::hypot(grp.polygon[v].x - *x, grp.polygon[v].y - *y);
+        if (d < best) best = d, pin[intervals_.size() + g] = v;
+      }
+    }
+    return pin;
+  }
   std::size_t choice_count() const { return intervals_.size() + space_.groups.size(); }
 
   WorstCaseResult& result() { return result_; }
@@ -188,28 +213,39 @@ class SpaceSearch {
 }  // namespace
 
 WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator, const ProductSpace& space,
-                                    const WorstCaseOptions& options, std::size_t budget, SearchMemo* memo) {
+                                    const WorstCaseOptions& options, std::size_t budget, SearchMemo* memo,
+                                    const CornerFocus& focus) {
   SpaceSearch s(problem, evaluator, space, budget, memo);
   const std::size_t nc = s.choice_count();
+  const std::vector<std::size_t> pin = s.pinned(focus);
+  auto free_choice = [&pin](std::size_t c) { return pin[c] == kNone; };
   double count = 1.0;
-  for (std::size_t c = 0; c < nc; ++c) count *= static_cast<double>(s.choices(c));
+  for (std::size_t c = 0; c < nc; ++c)
+    if (free_choice(c)) count *= static_cast<double>(s.choices(c));
 
-  // Corners: all, or random ones and a descent from the worst.
+  // Corners (those holding the focus): all, or random ones and a descent from the worst.
   std::vector<std::vector<std::size_t>> picks;
   if (count <= static_cast<double>(options.max_corners)) {
     std::vector<std::size_t> choice(nc, 0);
+    for (std::size_t c = 0; c < nc; ++c)
+      if (!free_choice(c)) choice[c] = pin[c];
     for (;;) {
       picks.push_back(choice);
       std::size_t c = 0;
-      while (c < nc && ++choice[c] == s.choices(c)) choice[c++] = 0;
+      for (; c < nc; ++c) {
+        if (!free_choice(c)) continue;
+        if (++choice[c] < s.choices(c)) break;
+        choice[c] = 0;
+      }
       if (c == nc) break;
     }
-    s.result().all_corners = true;
+    s.result().all_corners = focus.empty();
   } else {
     std::mt19937_64 rng(options.seed);
     for (std::size_t k = 0; k < options.max_corners; ++k) {
       std::vector<std::size_t> choice(nc);
-      for (std::size_t c = 0; c < nc; ++c) choice[c] = std::uniform_int_distribution<std::size_t>(0, s.choices(c) - 1)(rng);
+      for (std::size_t c = 0; c < nc; ++c)
+        choice[c] = free_choice(c) ? std::uniform_int_distribution<std::size_t>(0, s.choices(c) - 1)(rng) : pin[c];
       picks.push_back(choice);
     }
   }
@@ -219,13 +255,14 @@ WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator
   s.result().corners = m.size();
   std::vector<std::pair<double, std::vector<double>>> seeds;
   for (std::size_t k = 0; k < m.size(); ++k) seeds.emplace_back(m[k], zs[k]);
-  if (!s.result().all_corners && !m.empty()) {
+  if (count > static_cast<double>(options.max_corners) && !m.empty()) {
     std::size_t w = static_cast<std::size_t>(std::min_element(m.begin(), m.end()) - m.begin());
     std::vector<std::size_t> best = picks[w];
     double best_m = m[w];
     for (bool improved = true; improved && s.remaining() > 0;) {
       improved = false;
       for (std::size_t c = 0; c < nc; ++c) {
+        if (!free_choice(c)) continue;
         std::vector<std::vector<std::size_t>> alt;
         std::vector<std::vector<double>> az, ax;
         for (std::size_t v = 0; v < s.choices(c); ++v) {

@@ -111,7 +111,7 @@ class BoxOptimizer {
   BoxResult run(const std::optional<Box>& start_box = std::nullopt);
 
  private:
-  const Problem& problem_;
+  Problem problem_;  // with the options' margin reserve
   Evaluator& evaluator_;
   BoxOptions options_;
 };

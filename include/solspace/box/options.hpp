@@ -175,6 +175,12 @@ struct BoxOptions {
   // search on the added slab finds no violation.
   bool refine = true;
   double refine_share = 0.5;  // of the budget left after certification (less the statement's sample), at most
+  // Certify (and grow, trim, state purity) against the requirements tightened
+  // by this many normalised margin units (with_margin_reserve()), so that the
+  // box keeps that margin for a model whose QoIs are reproducible only to
+  // that level; verification checks the requirements themselves. Not with
+  // the frugal mode. Key "margin_reserve".
+  double margin_reserve = 0.0;
   WorstCaseOptions worst_case;
   FrugalOptions frugal;
 

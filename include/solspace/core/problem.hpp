@@ -98,4 +98,11 @@ struct Problem {
   std::filesystem::path folder() const;
 };
 
+// The problem with every requirement tightened by `reserve` normalised margin
+// units (a limit moved inward by reserve x scale): an optimiser that certifies
+// against it leaves that much margin on the problem's own requirements, room
+// for a model whose QoIs are reproducible only to that level. InputError when
+// a two-sided requirement has no room left.
+Problem with_margin_reserve(const Problem& problem, double reserve);
+
 }  // namespace solspace

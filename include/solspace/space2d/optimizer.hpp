@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <map>
@@ -93,9 +94,17 @@ struct SearchMemo {
   std::map<std::vector<double>, std::size_t> index;
 };
 
+// A part of the space that moved (a refinement's trial): the corners searched
+// all contain it. Each listed variable is held at the corner value nearest
+// its value here: an interval at its nearer end, a polygon (both of its
+// variables listed) at its nearest vertex. The other corner choices are
+// enumerated or drawn as usual, and the descent leaves the held ones alone.
+using CornerFocus = std::vector<std::pair<std::size_t, double>>;
+
 WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator, const ProductSpace& space,
                                     const WorstCaseOptions& options,
-                                    std::size_t budget = std::numeric_limits<std::size_t>::max(), SearchMemo* memo = nullptr);
+                                    std::size_t budget = std::numeric_limits<std::size_t>::max(), SearchMemo* memo = nullptr,
+                                    const CornerFocus& focus = {});
 
 // The result as a space file: the box file's main fields plus "groups".
 nlohmann::ordered_json space2d_json(const Problem& problem, const Space2dResult& result, const Space2dOptions& options);
