@@ -1,5 +1,5 @@
 // solspace space2d PROBLEM.toml [--start-box BOX.json] [--mode certified|probabilistic] [--seed S]
-//                  [--budget EVALS] [--max-vertices N] -o SPACE.json
+//                  [--budget EVALS] [--max-vertices N] [--non-convex] -o SPACE.json
 // Polygons for the problem's [[space.group]] pairs, intervals for the rest.
 #include <cmath>
 
@@ -25,6 +25,7 @@ struct Space2dCliOptions {
   Space2dOptions space;
   std::size_t box_budget = 0;
   std::size_t max_vertices = 0;
+  bool non_convex = false;
   unsigned threads = 0;
   std::string output;
 };
@@ -37,6 +38,7 @@ int run_space2d(const Space2dCliOptions& o) {
   if (o.max_vertices) groups.max_vertices = o.max_vertices;
   Space2dOptions so = o.space;
   so.max_vertices = groups.max_vertices;
+  so.convex = groups.convex && !o.non_convex;
   if (auto e = parse_box_mode(o.mode, so.box.mode)) throw InputError("--mode: " + e->message);
   // Refused before any evaluation, not after the start box's.
   if (so.box.mode == BoxMode::frugal) throw InputError("--mode: 2-D solution spaces have no frugal mode; use certified or probabilistic");
@@ -59,7 +61,8 @@ int run_space2d(const Space2dCliOptions& o) {
   fmt::print("2-D solution space: volume fraction {:.6g} (start box {:.6g}, ratio {:.4f}), {} evaluations, {:.3g} s\n",
              r.volume_fraction, r.start_volume_fraction, r.volume_fraction / r.start_volume_fraction, r.evaluations, r.seconds);
   for (const auto& g : r.space.groups)
-    fmt::print("  polygon ({}, {}): {} vertices\n", p.variables[g.x].name, p.variables[g.y].name, g.polygon.size());
+    fmt::print("  polygon ({}, {}): {} vertices{}\n", p.variables[g.x].name, p.variables[g.y].name, g.polygon.size(),
+               is_convex(g.polygon) ? "" : ", not convex");
   fmt::print("purity: {} good of {} fresh samples, P(a >= {:g}) = {:.4f}\n", r.purity.good, r.purity.samples, r.purity.target,
              r.purity.probability);
   if (r.worst_case.found())
@@ -81,6 +84,7 @@ SOLSPACE_COMMAND({"space2d", "Compute a 2-D solution space: polygons for the [[s
   add_count_option(sub, "--samples-per-iteration", o->space.box.samples_per_iteration,
                    "designs sampled per iteration (default: max(100, 10 x variables))", 1);
   add_count_option(sub, "--max-vertices", o->max_vertices, "vertices per polygon (default: [space] max_vertices, 16)", 3);
+  sub.add_flag("--non-convex", o->non_convex, "simple non-convex polygons (overrides [space] convex)");
   sub.add_flag("--refine-only", [o](std::int64_t) { o->space.explore = false; },
                "no exploration: certify the start box as a space and refine it (for expensive models)");
   add_threads_option(sub, o->threads);

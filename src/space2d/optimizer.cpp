@@ -65,24 +65,40 @@ double unit_volume(const ProductSpace& s, const std::vector<bool>& free_interval
   return v;
 }
 
-// One way to exclude a point: an interval end, or a half-plane across a polygon.
+// One way to exclude a point: an interval end, or a half-plane across a
+// polygon. A non-convex polygon's cuts carry the polygon they leave (`shape`,
+// empty when the cut is not valid), and it has two more: a notch from an
+// edge, and a vertex pulled inward.
 struct Cut {
   bool interval = true;
   std::size_t index = 0;  // variable (interval) or group
   bool upper = false;     // interval: the upper end moves
   double value = 0.0;     // interval: the new end; polygon: the offset of n . x <= offset
   Point2 normal;
+  bool simple = false;  // non-convex: `shape` is the polygon left
+  Polygon shape{};
+  bool by_shape = false;  // what `shape` does not hold is removed too (pieces of a half-plane, a pulled vertex)
+  bool notch = false;     // the triangle `cutout` (edge a-b, apex c) is removed
+  Triangle2 cutout{};
   bool removes(std::span<const double> u, const ProductSpace& s) const {
     if (interval) return upper ? u[index] > value : u[index] < value;
     const auto& g = s.groups[index];
-    return normal.x * u[g.x] + normal.y * u[g.y] > value;
+    const Point2 q{u[g.x], u[g.y]};
+    if (notch) return in_cutout(q);
+    if (normal.x * q.x + normal.y * q.y > value) return true;
+    return by_shape && !polygon_contains(shape, q);
+  }
+  // Inside the notch's triangle or on its edge (which the notch leaves outside).
+  bool in_cutout(Point2 q) const {
+    const double base = std::hypot(cutout.b.x - cutout.a.x, cutout.b.y - cutout.a.y);  // q on the edge may round to its far side
+    return cross(cutout.a, cutout.b, q) >= -kCutGap * base && cross(cutout.b, cutout.c, q) > 0 && cross(cutout.c, cutout.a, q) > 0;
   }
 };
 
 class Trimmer {
  public:
-  Trimmer(std::vector<bool> free_interval, std::size_t max_vertices)
-      : free_(std::move(free_interval)), max_vertices_(max_vertices) {}
+  Trimmer(std::vector<bool> free_interval, std::size_t max_vertices, bool convex)
+      : free_(std::move(free_interval)), max_vertices_(max_vertices), convex_(convex) {}
 
   // The cuts that exclude `p` (unit coordinates): each free interval's lower
   // or upper end, and per polygon half-planes normal to the direction from the
@@ -108,8 +124,16 @@ class Trimmer {
         if (!(depth > 0)) continue;
         cuts.push_back({false, k, false, n.x * q.x + n.y * q.y - std::max(push * depth, kCutGap), n});
       }
+      if (!convex_) {
+        // Inward: along the vertex's bisector when q is a vertex, else away from the nearest edge.
+        const double gap = std::max(push * r, kCutGap);
+        const std::size_t v = vertex_at(poly, q, kCutGap);
+        const Point2 n = v < poly.size() ? vertex_normal(poly, v) : edge_normal(poly, nearest_edge(poly, q));
+        add_local_cut(cuts, poly, k, q, {q.x - gap * n.x, q.y - gap * n.y});
+      }
     }
-    return cuts;
+    if (convex_) return cuts;
+    return simple_cuts(s, std::move(cuts));
   }
 
   // The cuts against a violation at `p` (unit coordinates) with normalised
@@ -133,8 +157,13 @@ class Trimmer {
       if (!(l > 0)) continue;
       const Point2 n{-gx / l, -gy / l};
       cuts.push_back({false, k, false, n.x * p[g.x] + n.y * p[g.y] - need / l, n});
+      if (!convex_) {  // the same target point, reached by a notch or a pulled vertex
+        const Point2 q{p[g.x], p[g.y]};
+        add_local_cut(cuts, g.polygon, k, q, {q.x - need / l * n.x, q.y - need / l * n.y});
+      }
     }
-    return cuts;
+    if (convex_) return cuts;
+    return simple_cuts(s, std::move(cuts));
   }
 
   // Applies the cut that loses the fewest of `good` per point of `bad` it
@@ -191,7 +220,8 @@ class Trimmer {
       return t;
     }
     auto& g = t.groups[c.index];
-    g.polygon = limit_vertices(clip_half_plane(g.polygon, c.normal, c.value), max_vertices_);
+    g.polygon = c.simple ? limit_vertices_simple(c.shape, max_vertices_)
+                         : limit_vertices(clip_half_plane(g.polygon, c.normal, c.value), max_vertices_);
     t.update_bounds();
     return t;
   }
@@ -199,8 +229,45 @@ class Trimmer {
   const std::vector<bool>& free_intervals() const { return free_; }
 
  private:
+  // A cut of a non-convex polygon that leaves its far parts alone: when q is
+  // a vertex, the vertex pulled to `to`; otherwise a notch from the edge
+  // nearest to q to the apex `to`. Added when the polygon stays simple and q
+  // falls outside it.
+  static void add_local_cut(std::vector<Cut>& cuts, const Polygon& poly, std::size_t k, Point2 q, Point2 to) {
+    Cut c{false, k, false, 0.0, {}};
+    c.simple = true;
+    if (const std::size_t v = vertex_at(poly, q, kCutGap); v < poly.size()) {
+      c.by_shape = true;
+      c.shape = pull_vertex(poly, v, to);
+      if (c.shape.empty() || polygon_contains(c.shape, q)) return;
+    } else {
+      c.notch = true;
+      const std::size_t e = nearest_edge(poly, q);
+      c.cutout = {poly[e], poly[(e + 1) % poly.size()], to};
+      if (!c.in_cutout(q)) return;
+      c.shape = notch(poly, e, to);
+      if (c.shape.empty()) return;
+    }
+    cuts.push_back(std::move(c));
+  }
+
+  // The half-plane cuts of a non-convex polygon as simple polygons: the
+  // largest connected piece when Sutherland-Hodgman would join several.
+  static std::vector<Cut> simple_cuts(const ProductSpace& s, std::vector<Cut> cuts) {
+    for (Cut& c : cuts) {
+      if (c.interval || c.simple) continue;
+      c.simple = true;
+      std::vector<Polygon> pieces = clip_half_plane_pieces(s.groups[c.index].polygon, c.normal, c.value);
+      c.by_shape = pieces.size() > 1;
+      for (Polygon& p : pieces)
+        if (polygon_area(p) > polygon_area(c.shape)) c.shape = std::move(p);
+    }
+    return cuts;
+  }
+
   std::vector<bool> free_;
   std::size_t max_vertices_;
+  bool convex_;
 };
 
 // A convex polygon clipped to the unit square, with at most max_vertices vertices.
@@ -212,14 +279,33 @@ Polygon inside_unit_square(Polygon h, std::size_t max_vertices) {
   return limit_vertices(h, max_vertices);
 }
 
+// A simple polygon's vertices moved `step` outward along their bisectors (as
+// given by `p`), one after the other, inside the unit square, without the
+// convex hull: a move that would make the polygon cross itself is halved or
+// refused (polygon.hpp, move_vertices_simple()).
+Polygon move_simple(const Polygon& p, const std::vector<std::size_t>& vertices, double step, std::size_t max_vertices) {
+  std::vector<Point2> targets = p;
+  for (std::size_t i : vertices) {
+    const Point2 b = vertex_normal(p, i);
+    targets[i] = {p[i].x + step * b.x, p[i].y + step * b.y};
+  }
+  return limit_vertices_simple(move_vertices_simple(p, targets, {0, 0}, {1, 1}), max_vertices);
+}
+
 // Grows every free interval by `rate` on both sides and moves every polygon
 // vertex `rate` outward along its bisector, inside the unit cube.
-ProductSpace grow(const ProductSpace& s, double rate, const std::vector<bool>& free_interval, std::size_t max_vertices) {
+ProductSpace grow(const ProductSpace& s, double rate, const std::vector<bool>& free_interval, std::size_t max_vertices, bool convex) {
   ProductSpace t = s;
   for (std::size_t i = 0; i < s.dims(); ++i)
     if (free_interval[i]) t.box.set(i, std::max(0.0, s.box.lower(i) - rate), std::min(1.0, s.box.upper(i) + rate));
   for (auto& g : t.groups) {
     const Polygon p = subdivide_to(g.polygon, max_vertices);
+    if (!convex) {
+      std::vector<std::size_t> all(p.size());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+      g.polygon = move_simple(p, all, rate, max_vertices);
+      continue;
+    }
     std::vector<Point2> moved;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Point2 b = vertex_normal(p, i);
@@ -233,7 +319,9 @@ ProductSpace grow(const ProductSpace& s, double rate, const std::vector<bool>& f
 
 // Vertex v of a convex polygon moved `step` outward along its bisector; the
 // convex hull, inside the unit square, with at most max_vertices vertices.
-Polygon move_vertex(const Polygon& p, std::size_t v, double step, std::size_t max_vertices) {
+// Non-convex: the polygon with the vertex moved, while it stays simple.
+Polygon move_vertex(const Polygon& p, std::size_t v, double step, std::size_t max_vertices, bool convex) {
+  if (!convex) return move_simple(p, {v}, step, max_vertices);
   const Point2 b = vertex_normal(p, v);
   Polygon q = p;
   q[v] = {p[v].x + step * b.x, p[v].y + step * b.y};
@@ -244,7 +332,7 @@ class Run {
  public:
   Run(const Problem& problem, Evaluator& evaluator, const SpaceGroupSettings& groups, const Space2dOptions& o, const Box& start)
       : problem_(problem), ev_(evaluator), o_(o), map_{problem.design_space()},
-        archive_(problem.dims(), problem.requirements.size()), trimmer_(free_intervals(problem, groups, start, o), o.max_vertices) {
+        archive_(problem.dims(), problem.requirements.size()), trimmer_(free_intervals(problem, groups, start, o), o.max_vertices, o.convex) {
     r_.mode = o.box.mode;
     r_.start_box = start.clipped_to(problem.design_space());
     r_.budget = o.box.budget_for(problem.dims());
@@ -347,7 +435,7 @@ class Run {
     std::size_t stall = 0;
     double best_volume = unit_volume(space_, trimmer_.free_intervals());
     for (std::size_t it = 0; it < b.max_iterations && ev_.evaluations() - e_start_ + n_ <= explore_budget; ++it) {
-      ProductSpace grown = grow(space_, rate, trimmer_.free_intervals(), o_.max_vertices);
+      ProductSpace grown = grow(space_, rate, trimmer_.free_intervals(), o_.max_vertices, o_.convex);
       std::vector<Point> bad_now;
       const double gf = sample(grown, n_, derive_seed(b.seed, kExploreStream + 1000 * it), bad_now, b.exploration_sampling);
       if (gf < b.overshoot_fraction * b.target_good_fraction) {
@@ -501,7 +589,7 @@ class Run {
         s.groups[k].polygon = subdivide_to(s.groups[k].polygon, o_.max_vertices);
         for (std::size_t v = 0; v < s.groups[k].polygon.size() && left() > stop_left; ++v) {
           ProductSpace t = s;
-          t.groups[k].polygon = move_vertex(s.groups[k].polygon, v, step, o_.max_vertices);
+          t.groups[k].polygon = move_vertex(s.groups[k].polygon, v, step, o_.max_vertices, o_.convex);
           if (!(polygon_area(t.groups[k].polygon) > polygon_area(s.groups[k].polygon))) continue;
           t.update_bounds();
           if (feasible(t)) s = std::move(t), any = true;
@@ -582,6 +670,7 @@ nlohmann::ordered_json space2d_json(const Problem& problem, const Space2dResult&
   j["message"] = r.message;
   j["seed"] = o.box.seed;
   j["max_vertices"] = o.max_vertices;
+  j["convex"] = o.convex;
   j["variables"] = box_variables_json(problem, r.space.box);
   j["groups"] = groups_json(problem, r.space);
   j["volume_fraction"] = r.volume_fraction;

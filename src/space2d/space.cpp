@@ -77,8 +77,9 @@ SpaceGroupSettings read_space_groups(const Problem& problem) {
   const std::string& file = problem.document->file;
   if (!n->is_table()) throw InputError(toml_where(file, *n) + ": `space` must be a table: write [space] and [[space.group]]");
   TomlReader r(*n->as_table(), file, "[space]");
-  r.reject_unknown_keys({"max_vertices", "group"});
+  r.reject_unknown_keys({"max_vertices", "convex", "group"});
   s.max_vertices = r.count("max_vertices", s.max_vertices, 3, 1000);
+  s.convex = r.boolean_or("convex", s.convex);
   const toml::array* groups = r.optional_array("group");
   if (!groups) r.fail("group", "expected [[space.group]] tables with variables = [\"x\", \"z\"]");
   std::vector<std::string> owner(problem.dims());
@@ -119,29 +120,12 @@ nlohmann::ordered_json groups_json(const Problem& problem, const ProductSpace& s
   return groups;
 }
 
-namespace {
-// Convex and simple: every turn is to the left (counter-clockwise order) and
-// the turns add up to one full revolution, so the boundary does not wind twice.
-bool convex_and_simple(const Polygon& p) {
-  const std::size_t n = p.size();
-  double turning = 0.0, scale = 0.0;
-  for (const Point2& v : p) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-  const double eps = 1e-12 * std::max(scale * scale, 1e-300);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point2 a = p[i], b = p[(i + 1) % n], c = p[(i + 2) % n];
-    const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
-    const double cross = ux * vy - uy * vx;
-    if (cross < -eps) return false;
-    turning += std::atan2(cross, ux * vx + uy * vy);
-  }
-  return std::abs(turning - 2.0 * std::acos(-1.0)) < 1e-6;
-}
-}  // namespace
-
 std::vector<SpaceFileGroup> read_space_file_groups(const Json& j, const std::string& path) {
   std::vector<SpaceFileGroup> out;
   if (!j.is_object() || !j.contains("groups")) return out;
   if (!j["groups"].is_array()) throw InputError(fmt::format("{}: groups: expected an array of {{\"variables\", \"vertices\"}}", path));
+  if (j.contains("convex") && !j["convex"].is_boolean()) throw InputError(fmt::format("{}: convex: expected true or false", path));
+  const bool convex = j.value("convex", true);
   for (std::size_t k = 0; k < j["groups"].size(); ++k) {
     const Json& g = j["groups"][k];
     const std::string where = fmt::format("{}: groups[{}]", path, k);
@@ -159,9 +143,12 @@ std::vector<SpaceFileGroup> read_space_file_groups(const Json& j, const std::str
     }
     if (signed_double_area(sg.polygon) < 0) std::reverse(sg.polygon.begin(), sg.polygon.end());
     if (!(polygon_area(sg.polygon) > 0)) throw InputError(where + ".vertices: the polygon has no area");
-    // Sampling, the worst-case search and verification assume a convex region.
-    if (!convex_and_simple(sg.polygon))
-      throw InputError(where + ".vertices: the polygon is not convex (or its edges cross); 2-D spaces are convex polygons");
+    // Sampling, the worst-case search and verification take a convex polygon,
+    // or a simple one when the space was computed with "convex": false.
+    if (convex && !is_convex(sg.polygon))
+      throw InputError(where + ".vertices: the polygon is not convex (or its edges cross); 2-D spaces are convex polygons unless the file says \"convex\": false");
+    if (!convex && !is_simple(sg.polygon))
+      throw InputError(where + ".vertices: the polygon is not simple: its edges cross or touch");
     out.push_back(std::move(sg));
   }
   return out;

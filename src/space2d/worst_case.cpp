@@ -1,6 +1,8 @@
 // The worst-case search in a product space (space2d/optimizer.hpp).
 #include <algorithm>
 #include <cmath>
+#include <array>
+#include <optional>
 #include <random>
 
 #include "../box/local_search.hpp"
@@ -14,8 +16,13 @@ namespace {
 constexpr std::size_t kMaxViolating = 1024;
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
-// Parameters in the unit cube: per free interval its share t, per polygon its
-// perimeter share s and radial share rho (0: the centroid, 1: the boundary).
+// Parameters in the unit cube: per free interval its share t, per convex
+// polygon its perimeter share s and radial share rho (0: the centroid, 1: the
+// boundary). The segment from the centroid does not reach every point of a
+// non-convex polygon, so a local search places a non-convex polygon's point
+// in one triangle of its triangulation, the one holding the seed's point:
+// (u, v) in the unit square, u from the triangle's apex to the far side, v
+// along it. Corners and edge midpoints are designs as for a convex polygon.
 class SpaceSearch {
  public:
   SpaceSearch(const Problem& problem, Evaluator& evaluator, const ProductSpace& space, std::size_t budget, SearchMemo* memo)
@@ -24,7 +31,11 @@ class SpaceSearch {
     std::vector<bool> grouped(space.dims(), false);
     for (const auto& g : space.groups) {
       grouped[g.x] = grouped[g.y] = true;
-      centroids_.push_back(polygon_centroid(g.polygon));
+      convex_.push_back(is_convex(g.polygon));
+      // The centroid can lie outside a non-convex polygon.
+      centres_.push_back(convex_.back() ? polygon_centroid(g.polygon) : interior_point(g.polygon));
+      triangles_.push_back(convex_.back() ? std::vector<Triangle2>{} : triangulate(g.polygon));
+      local_.emplace_back();
       std::vector<double> shares{0.0};
       double perimeter = 0;
       for (std::size_t i = 0; i < g.polygon.size(); ++i) {
@@ -54,11 +65,56 @@ class SpaceSearch {
     for (std::size_t g = 0; g < space_.groups.size(); ++g) {
       const auto& grp = space_.groups[g];
       const double s = z[intervals_.size() + 2 * g], rho = std::clamp(z[intervals_.size() + 2 * g + 1], 0.0, 1.0);
-      const Point2 b = boundary_point(grp.polygon, s), c = centroids_[g];
-      x[grp.x] = c.x + rho * (b.x - c.x);
-      x[grp.y] = c.y + rho * (b.y - c.y);
+      Point2 q = centres_[g];  // a non-convex polygon outside a local search: the centre seed
+      if (convex_[g]) {
+        const Point2 b = boundary_point(grp.polygon, s), c = centres_[g];
+        q = {c.x + rho * (b.x - c.x), c.y + rho * (b.y - c.y)};
+      } else if (local_[g]) {
+        const Triangle2& t = *local_[g];
+        const double u = std::clamp(s, 0.0, 1.0), v = rho;
+        q = {t.a.x + u * ((1 - v) * (t.b.x - t.a.x) + v * (t.c.x - t.a.x)), t.a.y + u * ((1 - v) * (t.b.y - t.a.y) + v * (t.c.y - t.a.y))};
+      }
+      x[grp.x] = q.x;
+      x[grp.y] = q.y;
     }
     return x;
+  }
+
+  // The parameters of a local search from seed (z, design x): each non-convex
+  // polygon's point in the triangle that holds it, with the apex the triangle's
+  // vertex farthest from it (so that u > 0).
+  std::vector<double> start_at(std::vector<double> z, const std::vector<double>& x) {
+    for (std::size_t g = 0; g < space_.groups.size(); ++g) {
+      if (convex_[g] || triangles_[g].empty()) continue;
+      const Point2 q{x[space_.groups[g].x], x[space_.groups[g].y]};
+      double inside = -std::numeric_limits<double>::infinity();
+      std::array<double, 3> w{};
+      for (const Triangle2& t : triangles_[g]) {
+        const double a2 = cross(t.a, t.b, t.c);
+        const std::array<double, 3> l{cross(q, t.b, t.c) / a2, cross(t.a, q, t.c) / a2, cross(t.a, t.b, q) / a2};
+        const double m = std::min({l[0], l[1], l[2]});
+        if (m > inside) inside = m, w = l, local_[g] = t;
+      }
+      // Rotate (a, b, c) so that the apex is the vertex with the least weight.
+      Triangle2& t = *local_[g];
+      const std::size_t apex = static_cast<std::size_t>(std::min_element(w.begin(), w.end()) - w.begin());
+      for (std::size_t r = 0; r < apex; ++r) t = {t.b, t.c, t.a}, w = {w[1], w[2], w[0]};
+      const double u = std::clamp(w[1] + w[2], 0.0, 1.0);
+      z[intervals_.size() + 2 * g] = u;
+      z[intervals_.size() + 2 * g + 1] = u > 0 ? std::clamp(w[2] / (w[1] + w[2]), 0.0, 1.0) : 0.5;
+    }
+    return z;
+  }
+  // Each triangle's centroid of the non-convex polygons, the other coordinates at their centres.
+  std::vector<std::vector<double>> triangle_designs(const std::vector<double>& centre) const {
+    std::vector<std::vector<double>> xs;
+    for (std::size_t g = 0; g < space_.groups.size(); ++g)
+      for (const Triangle2& t : triangles_[g]) {
+        xs.push_back(centre);
+        xs.back()[space_.groups[g].x] = (t.a.x + t.b.x + t.c.x) / 3.0;
+        xs.back()[space_.groups[g].y] = (t.a.y + t.b.y + t.c.y) / 3.0;
+      }
+    return xs;
   }
 
   // Evaluates parameter points (as many as the budget allows); returns their worst margins.
@@ -124,8 +180,8 @@ class SpaceSearch {
   std::vector<double> edge_design(std::size_t g, std::size_t e) const {
     std::vector<double> x = space_.box.center();
     for (std::size_t h = 0; h < space_.groups.size(); ++h) {
-      x[space_.groups[h].x] = centroids_[h].x;
-      x[space_.groups[h].y] = centroids_[h].y;
+      x[space_.groups[h].x] = centres_[h].x;
+      x[space_.groups[h].y] = centres_[h].y;
     }
     const Polygon& p = space_.groups[g].polygon;
     const Point2 a = p[e], b = p[(e + 1) % p.size()];
@@ -180,7 +236,10 @@ class SpaceSearch {
   SearchMemo* memo_;
   DesignArchive& archive_;
   std::vector<std::size_t> intervals_;
-  std::vector<Point2> centroids_;
+  std::vector<bool> convex_;
+  std::vector<Point2> centres_;  // the centroid of a convex polygon, a point inside a non-convex one
+  std::vector<std::vector<Triangle2>> triangles_;  // of the non-convex polygons
+  std::vector<std::optional<Triangle2>> local_;    // a non-convex polygon's triangle in the current local search
   std::vector<std::vector<double>> vertex_shares_;
   WorstCaseResult result_;
 };
@@ -217,8 +276,12 @@ WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator
   for (const auto& p : picks) zs.push_back(s.corner(p)), xs.push_back(s.corner_design(p));
   std::vector<double> m = s.evaluate_designs(xs);
   s.result().corners = m.size();
-  std::vector<std::pair<double, std::vector<double>>> seeds;
-  for (std::size_t k = 0; k < m.size(); ++k) seeds.emplace_back(m[k], zs[k]);
+  struct Seed {
+    double margin;
+    std::vector<double> z, x;
+  };
+  std::vector<Seed> seeds;
+  for (std::size_t k = 0; k < m.size(); ++k) seeds.push_back({m[k], zs[k], xs[k]});
   if (!s.result().all_corners && !m.empty()) {
     std::size_t w = static_cast<std::size_t>(std::min_element(m.begin(), m.end()) - m.begin());
     std::vector<std::size_t> best = picks[w];
@@ -238,7 +301,7 @@ WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator
         const auto am = s.evaluate_designs(ax);
         s.result().corners += am.size();
         for (std::size_t k = 0; k < am.size(); ++k) {
-          seeds.emplace_back(am[k], az[k]);
+          seeds.push_back({am[k], az[k], ax[k]});
           if (am[k] < best_m) best_m = am[k], best = alt[k], improved = true;
         }
       }
@@ -253,13 +316,14 @@ WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator
     ex.push_back(s.design(centre));
     for (std::size_t g = 0; g < space.groups.size(); ++g)
       for (std::size_t e = 0; e < space.groups[g].polygon.size(); ++e) extra.push_back(s.edge_params(g, e)), ex.push_back(s.edge_design(g, e));
+    for (auto& x : s.triangle_designs(ex.front())) extra.push_back(centre), ex.push_back(std::move(x));
     const auto em = s.evaluate_designs(ex);
-    for (std::size_t k = 0; k < em.size(); ++k) seeds.emplace_back(em[k], extra[k]);
+    for (std::size_t k = 0; k < em.size(); ++k) seeds.push_back({em[k], extra[k], ex[k]});
   }
   s.result().seeds = seeds.size();
 
   // Local searches from the most critical seeds.
-  std::stable_sort(seeds.begin(), seeds.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(seeds.begin(), seeds.end(), [](const auto& a, const auto& b) { return a.margin < b.margin; });
   const std::size_t per = options.local_evaluations ? options.local_evaluations : 20 * (s.params() + 1);
   for (std::size_t k = 0; k < std::min(options.local_starts, seeds.size()) && s.remaining() > 0 && !s.result().violates; ++k) {
     detail::LocalProblem lp{s.params(), [&](const std::vector<double>& z, bool& stop) {
@@ -267,7 +331,7 @@ WorstCaseResult find_worst_in_space(const Problem& problem, Evaluator& evaluator
                               stop = v.empty() || s.result().violates;
                               return v.empty() ? 0.0 : v[0];
                             }};
-    detail::minimise_in_unit_cube(lp, seeds[k].second, options.local_optimizer, std::min(per, s.remaining()), options.tolerance, 0.05);
+    detail::minimise_in_unit_cube(lp, s.start_at(seeds[k].z, seeds[k].x), options.local_optimizer, std::min(per, s.remaining()), options.tolerance, 0.05);
     ++s.result().local_searches;
   }
   s.result().evaluations = s.used();

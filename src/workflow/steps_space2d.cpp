@@ -22,7 +22,7 @@ constexpr std::size_t kDefaultVerifySamples = 2000;
 
 std::vector<std::string> space2d_step_keys() {
   std::vector<std::string> keys = box_option_keys();
-  keys.insert(keys.end(), {"verify_samples", "refine_only"});
+  keys.insert(keys.end(), {"verify_samples", "refine_only", "convex"});
   return keys;
 }
 
@@ -33,6 +33,7 @@ StepResult run_space2d(StepContext& ctx) {
   o.box.seed = ctx.seed;  // the step's seed, from the workflow's
   const SpaceGroupSettings groups = read_space_groups(p);
   o.max_vertices = groups.max_vertices;
+  o.convex = ctx.settings.boolean_or("convex", groups.convex);  // the step's key over [space] convex
   o.explore = !ctx.settings.boolean_or("refine_only", false);
   const Box start = read_box_file(p, (ctx.latest("box").dir / "box.json").string());
   const Space2dResult r = optimize_space2d(p, ctx.evaluator, groups, o, start);
@@ -76,6 +77,7 @@ StepKind space2d_step() {
             read_box_options(s, lp.problem);
             s.count("verify_samples", kDefaultVerifySamples, 1, kMaxDesignCount);
             s.boolean_or("refine_only", false);
+            s.boolean_or("convex", true);
             require_earlier(s, earlier, "box", "the 2-D space starts from the box of an earlier box step");
             if (read_space_groups(lp.problem).pairs.empty())
               s.fail("kind", "the problem has no [[space.group]]: list the pairs of variables that form polygons");

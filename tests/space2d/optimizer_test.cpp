@@ -4,6 +4,9 @@
 //   0.974 of the disc, and the run must reach 95 % of pi/2 x the box;
 // - crash2d with (F1, F2) a polygon: the good region is a triangle of twice
 //   the best box's area; the run must reach 95 % of it.
+// - the L-shape (unit square without (0.5, 1] x (0.5, 1]): the best box and
+//   the best convex polygon have area 0.5, the L 0.75; the non-convex option
+//   must reach 95 % of the L, the convex default cannot pass 0.5.
 // Each result is verified independently (fresh sample, worst-case search).
 #include <gtest/gtest.h>
 
@@ -25,7 +28,7 @@ std::string example(const std::string& name) { return std::string(SOLSPACE_SOURC
 // refinement to reach 95 % on the ball; docs/solution-spaces-2d.md).
 constexpr std::size_t kBudget = 20000;
 
-Space2dResult run_space(const LoadedProblem& lp, std::uint64_t seed) {
+Space2dResult run_space(const LoadedProblem& lp, std::uint64_t seed, bool convex = true, std::size_t budget = kBudget) {
   Evaluator ev(lp.model);
   BoxOptions bo;
   bo.seed = seed;
@@ -33,9 +36,10 @@ Space2dResult run_space(const LoadedProblem& lp, std::uint64_t seed) {
   EXPECT_TRUE(box.certified) << box.message;
   Space2dOptions o;
   o.box = bo;
-  o.box.max_evaluations = kBudget;
+  o.box.max_evaluations = budget;
   const SpaceGroupSettings groups = read_space_groups(lp.problem);
   o.max_vertices = groups.max_vertices;
+  o.convex = convex;
   return optimize_space2d(lp.problem, ev, groups, o, box.box);
 }
 
@@ -113,6 +117,37 @@ TEST(Space2dOptimizer, RefineOnlyFromTheBoxReaches95PercentOnTheBall) {
   ASSERT_TRUE(r.certified) << r.message;
   EXPECT_GE(r.volume_fraction, 0.95 * std::numbers::pi / 2 * best_box) << "ratio " << r.volume_fraction / best_box;
   expect_verified(lp, r.space);
+}
+
+// The L-shape: x1 <= 0.5 or x2 <= 0.5 in the unit square, area 0.75. A convex
+// set in it is separated from the open quadrant (0.5, 1]^2 by a line whose
+// far side holds the quadrant's corner, the square's centre, so the set has at
+// most half the square: the best convex polygon, like the best box, has area
+// 0.5 (examples/l-shape-2d/problem.toml, docs/solution-spaces-2d.md).
+constexpr double kLArea = 0.75, kBestConvexL = 0.5;
+constexpr std::size_t kLBudget = 20000;
+
+TEST(Space2dOptimizer, LShapeNonConvexReaches95PercentOfTheL) {
+  const LoadedProblem lp = load_problem(example("l-shape-2d"));
+  const Space2dResult r = run_space(lp, 1, false, kLBudget);
+  ASSERT_TRUE(r.certified) << r.message;
+  EXPECT_TRUE(r.purity.holds());
+  ASSERT_EQ(r.space.groups.size(), 1u);
+  const Polygon& p = r.space.groups[0].polygon;
+  EXPECT_TRUE(is_simple(p));
+  EXPECT_LE(p.size(), 16u);
+  EXPECT_GE(polygon_area(p), 0.95 * kLArea) << "share of the L " << polygon_area(p) / kLArea;
+  EXPECT_LE(polygon_area(p), kLArea * (1 + 1e-9));
+  EXPECT_GT(polygon_area(p), kBestConvexL);  // only a non-convex polygon gets here
+  expect_verified(lp, r.space);
+}
+
+TEST(Space2dOptimizer, LShapeConvexDefaultStaysAtTheBestConvexArea) {
+  const LoadedProblem lp = load_problem(example("l-shape-2d"));
+  const Space2dResult r = run_space(lp, 1, true, kLBudget);
+  ASSERT_EQ(r.space.groups.size(), 1u);
+  EXPECT_TRUE(is_convex(r.space.groups[0].polygon));
+  EXPECT_LE(polygon_area(r.space.groups[0].polygon), kBestConvexL * (1 + 1e-9));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "solspace/core/error.hpp"
 #include "solspace/core/json.hpp"
 #include "solspace/problem/load.hpp"
+#include "solspace/space2d/optimizer.hpp"
 #include "solspace/space2d/space.hpp"
 #include "solspace/space2d/verify.hpp"
 
@@ -84,7 +85,7 @@ TEST(ProductSpace, SpaceFileRoundTrip) {
   // Polygons that sampling and the worst-case search cannot take: a bow tie
   // (edges that cross), a notch (not convex), a vertex outside the design space.
   const auto vertex_error = [&](Json vertices, const std::string& needle) {
-    Json k = j;
+    Json k = j;  // as j says, convex or not
     k["groups"][0]["variables"][1] = lp.problem.variables[1].name;
     k["groups"][0]["vertices"] = std::move(vertices);
     write_json_file(path.string(), k);
@@ -98,6 +99,26 @@ TEST(ProductSpace, SpaceFileRoundTrip) {
   vertex_error(Json::parse("[[-0.5, -0.5], [0.5, 0.5], [0.5, -0.1], [-0.5, 0.5]]"), "the polygon is not convex");
   vertex_error(Json::parse("[[-0.5, -0.5], [0.5, -0.5], [0.0, -0.2], [0.5, 0.5], [-0.5, 0.5]]"), "the polygon is not convex");
   vertex_error(Json::parse("[[-0.5, -0.5], [5.0, -0.5], [-0.5, 0.5]]"), "vertex (5, -0.5) lies outside the design space");
+  // "convex": false: a simple non-convex polygon is read; crossing edges and
+  // vertices outside the design space are still refused.
+  j["groups"][0]["variables"][1] = lp.problem.variables[1].name;
+  j["convex"] = false;
+  const Json notch = Json::parse("[[-0.5, -0.5], [0.5, -0.5], [0.0, -0.2], [0.5, 0.5], [-0.5, 0.5]]");
+  j["groups"][0]["vertices"] = notch;
+  write_json_file(path.string(), j);
+  const ProductSpace nc = read_space_file(lp.problem, path.string());
+  ASSERT_EQ(nc.groups[0].polygon.size(), 5u);
+  EXPECT_NEAR(polygon_area(nc.groups[0].polygon), 1.0 - 0.5 * 1.0 * 0.5, 1e-12);  // the triangle cut in from x = 0.5 to (0, -0.2)
+  vertex_error(Json::parse("[[-0.5, -0.5], [0.5, 0.5], [0.5, -0.1], [-0.5, 0.5]]"), "the polygon is not simple: its edges cross");
+  vertex_error(Json::parse("[[-0.5, -0.5], [5.0, -0.5], [0.0, -0.2], [-0.5, 0.5]]"), "vertex (5, -0.5) lies outside the design space");
+  j["convex"] = "no";
+  write_json_file(path.string(), j);
+  try {
+    read_space_file(lp.problem, path.string());
+    ADD_FAILURE() << "expected an InputError for convex = \"no\"";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(": convex: expected true or false"), std::string::npos) << e.what();
+  }
   std::filesystem::remove(path);
 }
 
@@ -151,6 +172,19 @@ TEST(SpaceGroups, ProblemFileErrorsNameFileLineAndField) {
   EXPECT_EQ(s.pairs[0].first, 2u);
   EXPECT_EQ(s.pairs[0].second, 0u);
   EXPECT_EQ(s.max_vertices, 12u);
+  EXPECT_TRUE(s.convex);
+  const LoadedProblem nc = load_problem_from_string(problem_with_space("[space]\nconvex = false\n[[space.group]]\nvariables = [\"a\", \"b\"]\n"), "nc.toml");
+  EXPECT_FALSE(read_space_groups(nc.problem).convex);
+  const LoadedProblem bad = load_problem_from_string(problem_with_space("[space]\nconvex = 1\n[[space.group]]\nvariables = [\"a\", \"b\"]\n"), "bad.toml");
+  try {
+    read_space_groups(bad.problem);
+    ADD_FAILURE() << "expected an InputError for convex = 1";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad.toml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("convex"), std::string::npos) << m;
+    EXPECT_NE(m.find("expected true or false"), std::string::npos) << m;
+  }
 }
 
 // Ball |x| <= 0.9: a disc of radius 0.8 x [-0.3, 0.3] is inside (0.8^2 + 0.3^2 < 0.81);
@@ -168,6 +202,47 @@ TEST(VerifySpace, CatchesAPolygonThatHoldsABadDesign) {
   EXPECT_TRUE(bad.violates);
   EXPECT_TRUE(bad.worst_case.violates);  // the rim's corners are found, although few samples fall there
   EXPECT_NEAR(bad.worst_case.worst_margin, (0.9 - std::hypot(0.85, 0.3)) / 0.9, 1e-3);
+}
+
+// A U-shaped (non-convex) polygon whose only bad designs lie in a disc inside
+// its left arm, away from every vertex and edge: the search finds one, and
+// every design it evaluates lies in the polygon (the segment from the
+// centroid, which lies in the U's gap, would leave it).
+TEST(FindWorstInSpace, NonConvexPolygonIsSearchedInsideAndThrough) {
+  const LoadedProblem lp = load_problem_from_string(R"toml([problem]
+name = "u"
+[model]
+type = "expression"
+[[variable]]
+name = "a"
+lower = 0
+upper = 1
+[[variable]]
+name = "b"
+lower = 0
+upper = 1
+[[qoi]]
+name = "d2"
+expression = "(a - 0.175)^2 + (b - 0.6)^2"
+[[requirement]]
+qoi = "d2"
+min = 0.01
+)toml", "u.toml");
+  const Polygon u{{0.05, 0.05}, {0.95, 0.05}, {0.95, 0.95}, {0.7, 0.95}, {0.7, 0.3}, {0.3, 0.3}, {0.3, 0.95}, {0.05, 0.95}};
+  ASSERT_FALSE(polygon_contains(u, polygon_centroid(u)));
+  ProductSpace s{Box({0, 0}, {1, 1}), {{0, 1, u}}};
+  s.update_bounds();
+  Evaluator ev(lp.model);
+  SearchMemo memo(lp.problem);
+  const WorstCaseResult w = find_worst_in_space(lp.problem, ev, s, WorstCaseOptions{}, 2000, &memo);
+  EXPECT_TRUE(w.violates);
+  ASSERT_EQ(w.design.size(), 2u);
+  EXPECT_LT(std::hypot(w.design[0] - 0.175, w.design[1] - 0.6), 0.1);
+  ASSERT_GT(memo.archive.size(), 0u);
+  for (std::size_t i = 0; i < memo.archive.size(); ++i) {
+    const auto x = memo.archive.design(i);
+    EXPECT_TRUE(polygon_contains(u, {x[0], x[1]}, 1e-9)) << "(" << x[0] << ", " << x[1] << ")";
+  }
 }
 
 }  // namespace

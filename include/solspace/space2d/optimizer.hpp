@@ -13,7 +13,7 @@
 //                it off and search again until none is found
 //   statement    a fresh uniform sample of the final space: the Beta purity statement
 //
-// Polygons are convex, with at most max_vertices vertices, and are handled in
+// Polygons are convex (or simple, with convex = false), with at most max_vertices vertices, and are handled in
 // the unit square of their pair's design-space ranges, so that "outward" and
 // "cut" do not depend on the variables' units. docs/solution-spaces-2d.md.
 #include <cstddef>
@@ -41,6 +41,10 @@ struct Space2dOptions {
   // worst-case settings; fixed variables keep their start interval.
   BoxOptions box;
   std::size_t max_vertices = 16;
+  // false: the polygons may become simple non-convex ones (growth without the
+  // convex hull, notches and half-plane pieces in trimming, ear removal for
+  // the vertex limit); docs/solution-spaces-2d.md.
+  bool convex = true;
   // The first growth step (unit coordinates): smaller than the box optimiser's,
   // since the space starts from a box that is already as large as a box gets.
   double initial_growth_rate = 0.01;

@@ -7,6 +7,7 @@
 // Problem file:
 //   [space]
 //   max_vertices = 16            # per polygon
+//   convex = true                # false: simple non-convex polygons
 //   [[space.group]]
 //   variables = ["x1", "x2"]
 //
@@ -59,11 +60,13 @@ ProductSpace space_from_box(const Box& box, const std::vector<std::pair<std::siz
 struct SpaceGroupSettings {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   std::size_t max_vertices = 16;
+  bool convex = true;  // false: the polygons may be simple non-convex ones
 };
 
 // The problem file's [space] section; empty pairs when it has none. Errors
 // name the file, line and field: an unknown variable, a variable in two
-// groups, a group of other than two variables, max_vertices below 3.
+// groups, a group of other than two variables, max_vertices below 3, a
+// convex that is not true or false.
 SpaceGroupSettings read_space_groups(const Problem& problem);
 
 nlohmann::ordered_json groups_json(const Problem& problem, const ProductSpace& space);
@@ -71,7 +74,8 @@ nlohmann::ordered_json groups_json(const Problem& problem, const ProductSpace& s
 ProductSpace read_space_file(const Problem& problem, const std::string& path);
 
 // A space file's "groups", checked but not yet matched to a problem: two
-// variable names and a convex polygon (counter-clockwise) with an area.
+// variable names and a convex polygon (counter-clockwise) with an area; a
+// simple (non-self-intersecting) one when the file says "convex": false.
 // InputError naming `path` and groups[k].variables / .vertices otherwise.
 struct SpaceFileGroup {
   std::string x, y;
