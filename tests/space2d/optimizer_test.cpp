@@ -125,7 +125,8 @@ TEST(Space2dOptimizer, RefineOnlyFromTheBoxReaches95PercentOnTheBall) {
 // most half the square: the best convex polygon, like the best box, has area
 // 0.5 (examples/l-shape-2d/problem.toml, docs/solution-spaces-2d.md).
 constexpr double kLArea = 0.75, kBestConvexL = 0.5;
-constexpr std::size_t kLBudget = 20000;
+// The default budget, 3000 + 1000 d = 5000, suffices for seeds 1-3 (97.9-99.9 %).
+constexpr std::size_t kLBudget = 0;
 
 TEST(Space2dOptimizer, LShapeNonConvexReaches95PercentOfTheL) {
   const LoadedProblem lp = load_problem(example("l-shape-2d"));

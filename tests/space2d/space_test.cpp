@@ -122,7 +122,8 @@ TEST(ProductSpace, SpaceFileRoundTrip) {
   std::filesystem::remove(path);
 }
 
-std::string problem_with_space(const std::string& space) {
+// A problem in a, b, c (each in [0, 1]) with one QoI `s` and its requirement, then `tail`.
+std::string problem_in_abc(const std::string& expression, const std::string& requirement, const std::string& tail) {
   return R"toml([problem]
 name = "p"
 [model]
@@ -141,12 +142,13 @@ lower = 0
 upper = 1
 [[qoi]]
 name = "s"
-expression = "a + b + c"
+expression = ")toml" + expression + R"toml("
 [[requirement]]
 qoi = "s"
-max = 2
-)toml" + space;
+)toml" + requirement + "\n" + tail;
 }
+
+std::string problem_with_space(const std::string& space) { return problem_in_abc("a + b + c", "max = 2", space); }
 
 void expect_space_error(const std::string& space, const std::string& needle) {
   const LoadedProblem lp = load_problem_from_string(problem_with_space(space), "spaces.toml");
@@ -204,39 +206,21 @@ TEST(VerifySpace, CatchesAPolygonThatHoldsABadDesign) {
   EXPECT_NEAR(bad.worst_case.worst_margin, (0.9 - std::hypot(0.85, 0.3)) / 0.9, 1e-3);
 }
 
-// A U-shaped (non-convex) polygon whose only bad designs lie in a disc inside
+// A U-shaped (non-convex) polygon in (a, b) whose only bad designs lie in a disc inside
 // its left arm, away from every vertex and edge: the search finds one, and
 // every design it evaluates lies in the polygon (the segment from the
 // centroid, which lies in the U's gap, would leave it).
 TEST(FindWorstInSpace, NonConvexPolygonIsSearchedInsideAndThrough) {
-  const LoadedProblem lp = load_problem_from_string(R"toml([problem]
-name = "u"
-[model]
-type = "expression"
-[[variable]]
-name = "a"
-lower = 0
-upper = 1
-[[variable]]
-name = "b"
-lower = 0
-upper = 1
-[[qoi]]
-name = "d2"
-expression = "(a - 0.175)^2 + (b - 0.6)^2"
-[[requirement]]
-qoi = "d2"
-min = 0.01
-)toml", "u.toml");
+  const LoadedProblem lp = load_problem_from_string(problem_in_abc("(a - 0.175)^2 + (b - 0.6)^2", "min = 0.01", ""), "u.toml");
   const Polygon u{{0.05, 0.05}, {0.95, 0.05}, {0.95, 0.95}, {0.7, 0.95}, {0.7, 0.3}, {0.3, 0.3}, {0.3, 0.95}, {0.05, 0.95}};
   ASSERT_FALSE(polygon_contains(u, polygon_centroid(u)));
-  ProductSpace s{Box({0, 0}, {1, 1}), {{0, 1, u}}};
+  ProductSpace s{Box({0, 0, 0}, {1, 1, 1}), {{0, 1, u}}};  // c: an interval the QoI ignores
   s.update_bounds();
   Evaluator ev(lp.model);
   SearchMemo memo(lp.problem);
   const WorstCaseResult w = find_worst_in_space(lp.problem, ev, s, WorstCaseOptions{}, 2000, &memo);
   EXPECT_TRUE(w.violates);
-  ASSERT_EQ(w.design.size(), 2u);
+  ASSERT_EQ(w.design.size(), 3u);
   EXPECT_LT(std::hypot(w.design[0] - 0.175, w.design[1] - 0.6), 0.1);
   ASSERT_GT(memo.archive.size(), 0u);
   for (std::size_t i = 0; i < memo.archive.size(); ++i) {

@@ -84,7 +84,10 @@ Space2dResult optimize_space2d(const Problem& problem, Evaluator& evaluator, con
 // options.max_corners, otherwise random ones followed by a descent that
 // changes one vertex or end at a time), each edge's midpoint, the centre, then
 // local searches over (perimeter share, radial share) per polygon and the
-// intervals. For a convex space and margins that are concave (linear,
+// intervals. A non-convex polygon (not is_convex()) is searched in the
+// triangle of its ear-clipping triangulation that holds the seed's point,
+// with every triangle's centroid a seed, since the segment from its centroid
+// may leave it. For a convex space and margins that are concave (linear,
 // distances to a ball's centre) the worst design is a corner; otherwise the
 // local searches look inside. Deterministic for a given seed. `critical`
 // holds the violating designs examined (at most 1024), in the order found.
