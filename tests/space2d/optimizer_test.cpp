@@ -83,15 +83,16 @@ TEST(Space2dOptimizer, Crash2dTriangleReaches95Percent) {
   expect_verified(lp, r.space);
 }
 
-TEST(Space2dOptimizer, SameSeedSameSpaceAnyThreadCount) {
-  const LoadedProblem lp = load_problem(example("crash2d"));
+// The same space from 1 and 2 worker threads, from `start` with a budget of 3000.
+void expect_same_space_any_thread_count(const std::string& name, const Box& start, bool convex) {
+  const LoadedProblem lp = load_problem(example(name));
   auto run = [&](unsigned threads) {
     EvaluatorOptions eo;
     eo.threads = threads;
     Evaluator ev(lp.model, eo);
     Space2dOptions o;
     o.box.max_evaluations = 3000;
-    const Box start({3.5e5, 5.4e5}, {4.5e5, 6.0e5});
+    o.convex = convex;
     return optimize_space2d(lp.problem, ev, read_space_groups(lp.problem), o, start);
   };
   const Space2dResult a = run(1), b = run(2);
@@ -100,6 +101,11 @@ TEST(Space2dOptimizer, SameSeedSameSpaceAnyThreadCount) {
     EXPECT_EQ(a.space.groups[0].polygon[k].x, b.space.groups[0].polygon[k].x);
     EXPECT_EQ(a.space.groups[0].polygon[k].y, b.space.groups[0].polygon[k].y);
   }
+}
+
+TEST(Space2dOptimizer, SameSeedSameSpaceAnyThreadCount) {
+  expect_same_space_any_thread_count("crash2d", Box({3.5e5, 5.4e5}, {4.5e5, 6.0e5}), true);
+  expect_same_space_any_thread_count("l-shape-2d", Box({0.1, 0.1}, {0.9, 0.45}), false);
 }
 
 // Refinement only (for expensive models): from the certified box straight to
