@@ -73,28 +73,25 @@ TEST(ProductSpace, SpaceFileRoundTrip) {
   b["variables"] = box_variables_json(lp.problem, s.box);
   write_json_file(path.string(), b);
   EXPECT_TRUE(read_space_file(lp.problem, path.string()).groups.empty());
+  const auto file_error = [&](const Json& file, const std::string& needle) {
+    write_json_file(path.string(), file);
+    try {
+      read_space_file(lp.problem, path.string());
+      ADD_FAILURE() << "expected an InputError for " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
   // A group naming an unknown variable is an error naming the field.
   j["groups"][0]["variables"][1] = "nope";
-  write_json_file(path.string(), j);
-  try {
-    read_space_file(lp.problem, path.string());
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("groups[0].variables: unknown variable 'nope'"), std::string::npos) << e.what();
-  }
+  file_error(j, "groups[0].variables: unknown variable 'nope'");
   // Polygons that sampling and the worst-case search cannot take: a bow tie
   // (edges that cross), a notch (not convex), a vertex outside the design space.
   const auto vertex_error = [&](Json vertices, const std::string& needle) {
     Json k = j;  // as j says, convex or not
     k["groups"][0]["variables"][1] = lp.problem.variables[1].name;
     k["groups"][0]["vertices"] = std::move(vertices);
-    write_json_file(path.string(), k);
-    try {
-      read_space_file(lp.problem, path.string());
-      ADD_FAILURE() << "expected an InputError for " << needle;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("groups[0].vertices: " + needle), std::string::npos) << e.what();
-    }
+    file_error(k, "groups[0].vertices: " + needle);
   };
   vertex_error(Json::parse("[[-0.5, -0.5], [0.5, 0.5], [0.5, -0.1], [-0.5, 0.5]]"), "the polygon is not convex");
   vertex_error(Json::parse("[[-0.5, -0.5], [0.5, -0.5], [0.0, -0.2], [0.5, 0.5], [-0.5, 0.5]]"), "the polygon is not convex");
@@ -112,13 +109,7 @@ TEST(ProductSpace, SpaceFileRoundTrip) {
   vertex_error(Json::parse("[[-0.5, -0.5], [0.5, 0.5], [0.5, -0.1], [-0.5, 0.5]]"), "the polygon is not simple: its edges cross");
   vertex_error(Json::parse("[[-0.5, -0.5], [5.0, -0.5], [0.0, -0.2], [-0.5, 0.5]]"), "vertex (5, -0.5) lies outside the design space");
   j["convex"] = "no";
-  write_json_file(path.string(), j);
-  try {
-    read_space_file(lp.problem, path.string());
-    ADD_FAILURE() << "expected an InputError for convex = \"no\"";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(": convex: expected true or false"), std::string::npos) << e.what();
-  }
+  file_error(j, ": convex: expected true or false");
   std::filesystem::remove(path);
 }
 
@@ -150,7 +141,7 @@ qoi = "s"
 
 std::string problem_with_space(const std::string& space) { return problem_in_abc("a + b + c", "max = 2", space); }
 
-void expect_space_error(const std::string& space, const std::string& needle) {
+void expect_space_error(const std::string& space, const std::string& needle, const std::string& field = "variables") {
   const LoadedProblem lp = load_problem_from_string(problem_with_space(space), "spaces.toml");
   try {
     read_space_groups(lp.problem);
@@ -158,7 +149,7 @@ void expect_space_error(const std::string& space, const std::string& needle) {
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("spaces.toml:"), std::string::npos) << m;  // file and line
-    EXPECT_NE(m.find("variables"), std::string::npos) << m;     // the field
+    EXPECT_NE(m.find(field), std::string::npos) << m;
     EXPECT_NE(m.find(needle), std::string::npos) << m;
   }
 }
@@ -177,16 +168,7 @@ TEST(SpaceGroups, ProblemFileErrorsNameFileLineAndField) {
   EXPECT_TRUE(s.convex);
   const LoadedProblem nc = load_problem_from_string(problem_with_space("[space]\nconvex = false\n[[space.group]]\nvariables = [\"a\", \"b\"]\n"), "nc.toml");
   EXPECT_FALSE(read_space_groups(nc.problem).convex);
-  const LoadedProblem bad = load_problem_from_string(problem_with_space("[space]\nconvex = 1\n[[space.group]]\nvariables = [\"a\", \"b\"]\n"), "bad.toml");
-  try {
-    read_space_groups(bad.problem);
-    ADD_FAILURE() << "expected an InputError for convex = 1";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("bad.toml:"), std::string::npos) << m;
-    EXPECT_NE(m.find("convex"), std::string::npos) << m;
-    EXPECT_NE(m.find("expected true or false"), std::string::npos) << m;
-  }
+  expect_space_error("[space]\nconvex = 1\n[[space.group]]\nvariables = [\"a\", \"b\"]\n", "expected true or false", "convex");
 }
 
 // Ball |x| <= 0.9: a disc of radius 0.8 x [-0.3, 0.3] is inside (0.8^2 + 0.3^2 < 0.81);
