@@ -22,7 +22,7 @@ constexpr std::uint64_t kVerifyStream = 1;
 
 std::vector<std::string> space2d_step_keys() {
   std::vector<std::string> keys = box_option_keys();
-  keys.insert(keys.end(), {"verify_samples", "refine_only"});
+  keys.insert(keys.end(), {"verify_samples", "refine_only", "convex"});
   return keys;
 }
 
@@ -33,6 +33,7 @@ StepResult run_space2d(StepContext& ctx) {
   o.box.seed = ctx.seed;  // the step's seed, from the workflow's
   const SpaceGroupSettings groups = read_space_groups(p);
   o.max_vertices = groups.max_vertices;
+  o.convex = ctx.settings.boolean_or("convex", groups.convex);  // the step's key over [space] convex
   o.explore = !ctx.settings.boolean_or("refine_only", false);
   const Box start = read_box_file(p, (ctx.latest("box").dir / "box.json").string());
   if (const auto late = late_variable(p))  // as the box step: every variable gets a range here
@@ -80,6 +81,7 @@ StepKind space2d_step() {
             read_box_options(s, lp.problem);
             s.count("verify_samples", kStepVerifySamples, 1, kMaxDesignCount);
             s.boolean_or("refine_only", false);
+            s.boolean_or("convex", true);
             require_earlier(s, earlier, "box", "the 2-D space starts from the box of an earlier box step");
             if (read_space_groups(lp.problem).pairs.empty())
               s.fail("kind", "the problem has no [[space.group]]: list the pairs of variables that form polygons");

@@ -13,7 +13,7 @@
 //                it off and search again until none is found
 //   statement    a fresh uniform sample of the final space: the Beta purity statement
 //
-// Polygons are convex, with at most max_vertices vertices, and are handled in
+// Polygons are convex (or simple, with convex = false), with at most max_vertices vertices, and are handled in
 // the unit square of their pair's design-space ranges, so that "outward" and
 // "cut" do not depend on the variables' units. docs/solution-spaces-2d.md.
 #include <cstddef>
@@ -42,6 +42,10 @@ struct Space2dOptions {
   // worst-case settings; fixed variables keep their start interval.
   BoxOptions box;
   std::size_t max_vertices = 16;
+  // false: the polygons may become simple non-convex ones (growth without the
+  // convex hull, notches and half-plane pieces in trimming, ear removal for
+  // the vertex limit); docs/solution-spaces-2d.md.
+  bool convex = true;
   // The first growth step (unit coordinates): smaller than the box optimiser's,
   // since the space starts from a box that is already as large as a box gets.
   double initial_growth_rate = 0.01;
@@ -81,7 +85,10 @@ Space2dResult optimize_space2d(const Problem& problem, Evaluator& evaluator, con
 // options.max_corners, otherwise random ones followed by a descent that
 // changes one vertex or end at a time), each edge's midpoint, the centre, then
 // local searches over (perimeter share, radial share) per polygon and the
-// intervals. For a convex space and margins that are concave (linear,
+// intervals. A non-convex polygon (not is_convex()) is searched in the
+// triangle of its ear-clipping triangulation that holds the seed's point,
+// with every triangle's centroid a seed, since the segment from its centroid
+// may leave it. For a convex space and margins that are concave (linear,
 // distances to a ball's centre) the worst design is a corner; otherwise the
 // local searches look inside. Deterministic for a given seed. `critical`
 // holds the violating designs examined (at most 1024), in the order found.
