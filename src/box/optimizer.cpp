@@ -547,9 +547,18 @@ BoxResult Run::finish() {
 
 }  // namespace
 
+namespace {
+
+// The options checked, then the problem tightened by their margin reserve.
+Problem checked_problem(const Problem& problem, const BoxOptions& options) {
+  if (const auto e = options.Validate(problem)) throw InputError("box options: " + e->text());
+  return with_margin_reserve(problem, options.margin_reserve);
+}
+
+}  // namespace
+
 BoxOptimizer::BoxOptimizer(const Problem& problem, Evaluator& evaluator, BoxOptions options)
-    : problem_(with_margin_reserve(problem, std::max(0.0, options.margin_reserve))), evaluator_(evaluator), options_(std::move(options)) {
-  if (const auto e = options_.Validate(problem)) throw InputError("box options: " + e->text());
+    : problem_(checked_problem(problem, options)), evaluator_(evaluator), options_(std::move(options)) {
   if (options_.mode == BoxMode::frugal)
     throw std::invalid_argument("BoxOptimizer: a frugal box comes from frugal_box() or compute_box() (solspace/frugal/frugal_box.hpp)");
 }

@@ -97,6 +97,10 @@ std::optional<OptionError> validate_variables(const BoxOptions& o, const Problem
 std::optional<OptionError> validate_box(const BoxOptions& o, const Problem* p) {
   if (auto e = validate_settings(o)) return e;
   if (auto e = validate_variables(o, p)) return e;
+  if (p && o.margin_reserve > 0.0)
+    for (const auto& r : p->requirements)
+      if (r.min && r.max && *r.max - *r.min <= 2.0 * o.margin_reserve * r.scale)
+        return error("margin_reserve", fmt::format("{} leaves requirement {} ({}) no admissible values", o.margin_reserve, r.id, r.describe()));
   if (p && o.mode == BoxMode::frugal) {
     // The GPs' linear trend needs the free variables + 3 points.
     const std::size_t need = p->dims() - std::min(p->dims(), o.fixed.size()) + 3;

@@ -121,6 +121,8 @@ json box_json(const Problem& p, const BoxResult& r, const BoxOptions& o, const R
   opt["fixed"] = o.fixed;
   opt["min_widths"] = o.min_widths;
   opt["weights"] = o.weights;
+  // Margins and purity in this file are against the requirements tightened by it.
+  opt["margin_reserve"] = o.margin_reserve;
   j["options"] = opt;
   return j;
 }

@@ -309,6 +309,7 @@ CompensationResult compensated_box(const Problem& problem, const Model& model, c
 
   CompensationResult r;
   r.late = *late;
+  r.margin_reserve = options.margin_reserve;
   r.early = early_problem(problem, *late);
   if (const auto e = options.Validate(r.early)) throw InputError(e->text());
   // The late search decides "good" on the requirements the box is certified
@@ -319,8 +320,11 @@ CompensationResult compensated_box(const Problem& problem, const Model& model, c
   r.box = compute_box(r.early, ev, options, start_box);
   r.model_evaluations = compensated.model_evaluations();
   if (r.box.start.found) {
+    // The admissible late values are a statement about the requirements
+    // themselves, so without the reserve.
     r.centre = r.box.box.center();
-    r.centre_intervals = compensated.search().admissible(r.centre, &r.interval_evaluations);
+    const LateSearch truth(problem, model.clone(), *late, late_options);
+    r.centre_intervals = truth.admissible(r.centre, &r.interval_evaluations);
   }
   return r;
 }
@@ -342,6 +346,7 @@ nlohmann::ordered_json compensation_json(const Problem& problem, const Compensat
           {"grid", late_options.grid},
           {"stop", to_string(late_options.stop)},
           {"tolerance", late_options.tolerance},
+          {"margin_reserve", result.margin_reserve},
           {"interval_grid", late_options.interval_grid},
           {"early_designs", result.box.evaluations},
           {"model_evaluations", result.model_evaluations},

@@ -20,11 +20,12 @@ constexpr std::uint64_t kExploreStream = 101;
 constexpr std::uint64_t kConsolidateStream = 102;
 constexpr std::uint64_t kSearchStream = 103;
 constexpr std::uint64_t kStatementStream = 104;
-constexpr double kCutGap = 1e-9;
-constexpr double kSlopeOvershoot = 0.1;
-constexpr std::size_t kGreedyCandidates = 64;
-constexpr std::size_t kCleanBatches = 3;
-constexpr double kRefineStep = 0.01;  // the refinement's first move (unit coordinates)  // certified consolidation: clean batches in a row  // bad points whose cuts a greedy trim step compares  // a slope cut aims at a linearised margin of 0.1 x |violation| above zero  // in unit coordinates: a cut leaves the bad point just outside
+constexpr double kCutGap = 1e-9;            // in unit coordinates: a cut leaves the bad point just outside
+constexpr double kSlopeOvershoot = 0.1;     // a slope cut aims at a linearised margin of 0.1 x |violation| above zero
+constexpr std::size_t kGreedyCandidates = 64;  // bad points whose cuts a greedy trim step compares
+constexpr std::size_t kCleanBatches = 3;    // certified consolidation: clean batches in a row
+constexpr std::size_t kMaxIdleSearches = 3;  // certification: violating searches in a row that evaluated nothing
+constexpr double kRefineStep = 0.01;        // the refinement's first move (unit coordinates)
 
 // The design space's unit cube and back: polygons and intervals are grown and
 // cut there, so that directions do not depend on the variables' units.
@@ -530,6 +531,7 @@ class Run {
   bool certify(std::size_t round, std::size_t statement_n) {
     const auto& b = o_.box;
     bool clean = false;
+    std::size_t idle = 0;  // violating searches in a row that evaluated nothing new (all from the memo)
     while (left() > statement_n) {
       WorstCaseOptions w = b.worst_case;
       w.seed = derive_seed(b.seed, kSearchStream + round * 7919 + r_.searches);
@@ -540,11 +542,24 @@ class Run {
         clean = !r_.worst_case.budget_exhausted;
         break;
       }
+      // With the memo a search can cost nothing; the budget alone would not end a loop.
+      idle = r_.worst_case.evaluations == 0 ? idle + 1 : 0;
+      if (idle > kMaxIdleSearches) {
+        r_.message = "the worst-case search kept finding violations the cuts did not remove";
+        break;
+      }
       Point p(problem_.dims());
       for (std::size_t i = 0; i < p.size(); ++i) p[i] = map_.to_unit(i, r_.worst_case.design[i]);
       std::vector<Point> good = inside(space_, good_);
       if (!exclude_violation(p, good)) break;
       ++r_.violation_trims;
+      // A slope cut too thin to move the space in floating point leaves the
+      // violation inside, and the next (memoised, free) search meets it
+      // again: cut through the point itself instead.
+      std::vector<Point> still{p};
+      if (space_.contains(p) &&
+          (!trimmer_.take_best(space_, trimmer_.cuts_through(space_, p, o_.violation_push), good, still) || space_.contains(p)))
+        break;
     }
     return clean;
   }
@@ -685,6 +700,7 @@ nlohmann::ordered_json space2d_json(const Problem& problem, const Space2dResult&
   j["seed"] = o.box.seed;
   j["max_vertices"] = o.max_vertices;
   j["convex"] = o.convex;
+  j["margin_reserve"] = o.box.margin_reserve;  // purity and worst_case are against the requirements tightened by it
   j["variables"] = box_variables_json(problem, r.space.box);
   j["groups"] = groups_json(problem, r.space);
   j["volume_fraction"] = r.volume_fraction;

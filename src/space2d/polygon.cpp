@@ -175,14 +175,14 @@ Point2 boundary_point(const Polygon& p, double s) {
 
 bool is_convex(const Polygon& p) {
   const std::size_t n = p.size();
-  double turning = 0.0, scale = 0.0;
-  for (const Point2& v : p) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-  const double eps = 1e-12 * std::max(scale * scale, 1e-300);
+  double turning = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const Point2 a = p[i], b = p[(i + 1) % n], c = p[(i + 2) % n];
     const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
     const double turn = ux * vy - uy * vx;
-    if (turn < -eps) return false;
+    // Relative to the two edges, so that axes of very different magnitude
+    // (Pa against m) do not hide a reflex turn in an absolute tolerance.
+    if (turn < -1e-12 * std::hypot(ux, uy) * std::hypot(vx, vy)) return false;
     turning += std::atan2(turn, ux * vx + uy * vy);
   }
   return n >= 3 && std::abs(turning - 2.0 * std::acos(-1.0)) < 1e-6;

@@ -226,8 +226,10 @@ class SpaceSearch {
       const auto x = value(grp.x), y = value(grp.y);
       if (!x || !y) continue;
       double best = std::numeric_limits<double>::infinity();
+      // In units of the polygon's extent, so that the pair's units do not matter.
+      const double wx = std::max(space_.box.width(grp.x), 1e-300), wy = std::max(space_.box.width(grp.y), 1e-300);
       for (std::size_t v = 0; v < grp.polygon.size(); ++v) {
-        const double d = std::hypot(grp.polygon[v].x - *x, grp.polygon[v].y - *y);
+        const double d = std::hypot((grp.polygon[v].x - *x) / wx, (grp.polygon[v].y - *y) / wy);
         if (d < best) best = d, pin[intervals_.size() + g] = v;
       }
     }

@@ -141,6 +141,7 @@ StepResult run_compensation(StepContext& ctx) {
     vo.samples = st.verify_samples;
     vo.seed = derive_seed(ctx.seed, kVerifyStream);
     vo.worst_case_search = st.verify_search;
+    vo.worst_case.max_corners = st.box.worst_case.max_corners;  // the step's `max_corners`, as in certification
     const std::size_t before = checker.model_evaluations();
     const Verification v = verify_box(r.early, ev, r.box.box, vo);
     Json vj = verification_json(r.early, v);

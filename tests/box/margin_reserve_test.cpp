@@ -1,7 +1,7 @@
 // The margin reserve: a box certified against requirements tightened by r
 // keeps the margin r on the requirements themselves. On q = x1 + x2 <= 1 in
-// [0, 1]^2 the best box is [0, 1/2]^2 (area 1/4); with the reserve r the
-// limit is 1 - r and the best box [0, (1 - r)/2]^2.
+// [0, 1]^2 with scale 2 the best box is [0, 1/2]^2 (area 1/4); with the
+// reserve r the limit is 1 - 2 r and the best box [0, (1 - 2 r)/2]^2.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -58,4 +58,14 @@ TEST(MarginReserve, IsRefusedOutOfRangeAndWithTheFrugalMode) {
   o.mode = BoxMode::frugal;
   ASSERT_TRUE(o.Validate().has_value());
   EXPECT_EQ(o.Validate()->key, "margin_reserve");
+  // A two-sided requirement 0.2 <= q <= 1 (scale 2) has room for a reserve below 0.2.
+  const LoadedProblem lp = sum_problem("min = 0.2\nmax = 1\nscale = 2");
+  BoxOptions c;
+  c.margin_reserve = 0.19;
+  EXPECT_FALSE(c.Validate(lp.problem).has_value());
+  c.margin_reserve = 0.2;
+  ASSERT_TRUE(c.Validate(lp.problem).has_value());
+  EXPECT_EQ(c.Validate(lp.problem)->key, "margin_reserve");
+  Evaluator ev(lp.model);
+  EXPECT_THROW(optimize_box(lp.problem, ev, c), InputError);
 }

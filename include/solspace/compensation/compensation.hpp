@@ -59,7 +59,10 @@ struct LateSearchOptions {
 struct LateChoice {
   bool good = false;    // some late value makes the design good
   bool failed = false;  // every late value evaluated failed; `error` says why
-  double late = 0.0;    // the good late value (the first or the best, LateStop), or the best found
+  // The good late value (the first or the best, LateStop), or the best found.
+  // With first-good, worst_margin and values are those at the first good
+  // value: a lower bound of the best margin, the same class.
+  double late = 0.0;
   double worst_margin = -std::numeric_limits<double>::infinity();
   std::vector<double> values;  // the wrapped model's QoIs at `late`
   std::string error;
@@ -159,8 +162,9 @@ struct CompensationResult {
   BoxResult box;         // on `early`; its evaluations count early designs
   std::size_t model_evaluations = 0;  // of the wrapped model by the box run
   std::vector<double> centre;         // the box's centre (early variables)
-  std::vector<Interval> centre_intervals;  // its admissible late values
+  std::vector<Interval> centre_intervals;  // its admissible late values (on the requirements, without the reserve)
   std::size_t interval_evaluations = 0;    // of the wrapped model for centre_intervals
+  double margin_reserve = 0.0;             // the box options' (BoxOptions::margin_reserve)
 };
 
 // The compensated box: compute_box() (any mode) on the early problem with a
