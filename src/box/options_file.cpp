@@ -59,7 +59,7 @@ FrugalOptions frugal_options(const TomlReader& s) {
 const std::vector<std::string>& box_option_keys() {
   static const std::vector<std::string> keys = {"mode",       "budget", "samples_per_iteration", "target_purity", "confidence",
                                                 "trim",       "fix",    "min_width",             "weight",        "frugal",
-                                                "max_corners", "margin_reserve"};
+                                                "max_corners", "local_starts", "margin_reserve", "refine_share"};
   return keys;
 }
 
@@ -76,7 +76,9 @@ BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
   o.weights = variable_table(s, "weight");
   o.frugal = frugal_options(s);
   o.worst_case.max_corners = s.count("max_corners", o.worst_case.max_corners, 1, kMaxDesignCount);
+  o.worst_case.local_starts = s.count("local_starts", o.worst_case.local_starts, 0, 1000);
   o.margin_reserve = s.number_or("margin_reserve", o.margin_reserve);
+  o.refine_share = s.number_or("refine_share", o.refine_share);
   // Settings that would do nothing are an error, not a silent default.
   if (s.has("frugal") && o.mode != BoxMode::frugal)
     s.fail("frugal", fmt::format("applies only with mode = \"frugal\" (the mode here is {})", to_string(o.mode)));
@@ -85,7 +87,7 @@ BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
 }
 
 const std::vector<std::string>& verify_option_keys() {
-  static const std::vector<std::string> keys = {"samples", "method", "target_purity", "confidence", "search", "space_samples", "max_corners"};
+  static const std::vector<std::string> keys = {"samples", "method", "target_purity", "confidence", "search", "space_samples", "max_corners", "local_starts"};
   return keys;
 }
 
@@ -98,6 +100,7 @@ VerifyOptions read_verify_options(const TomlReader& s) {
   o.worst_case_search = s.boolean_or("search", o.worst_case_search);
   o.space_samples = s.count("space_samples", o.space_samples, 0, kMaxDesignCount);
   o.worst_case.max_corners = s.count("max_corners", o.worst_case.max_corners, 1, kMaxDesignCount);
+  o.worst_case.local_starts = s.count("local_starts", o.worst_case.local_starts, 0, 1000);
   fail_at_key(s, o.Validate());
   return o;
 }

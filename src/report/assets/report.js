@@ -410,7 +410,7 @@
       `volume fraction ${num(sf.volume_fraction, 3)} of the design space against the box's ${num(sf.start_volume_fraction, 3)}: ` +
       `${num(ratio, 4)} times the box, from ${sf.evaluations.toLocaleString("en")} evaluations. Polygons (at most ${sf.max_vertices} vertices) for ` +
       sf.groups.map(g => `(${g.variables.join(", ")})`).join(", ") + "; intervals for the other variables. " +
-      `Sampled purity: ${sf.purity.good} of ${sf.purity.samples} fresh samples good. ` + claim)];
+      `Sampled purity: ${sf.purity.good} of ${sf.purity.samples} fresh samples good. ` + claim + reserveNote(sf.margin_reserve))];
     if (ver) content.push(verificationStatement(ver, "Independent verification of the 2-D space"));
     content.push(el("p", { class: "note" }, "The projection plots above draw the polygon (magenta) in its pair's plot and the intervals' rectangle in the others. docs/solution-spaces-2d.md explains the algorithm."));
     main.appendChild(section("space2d", "Two-dimensional solution space", ...content));
@@ -429,6 +429,7 @@
     const rs = b.retained_solution_space;
     if (rs && rs.share !== null && rs.share !== undefined) lines.push(` Retained solution space: ${pct(rs.share)} of the good designs of the design space lie in the box.`);
     if (certifying) lines.push(b.certified ? " Certified." : ` NOT certified: ${b.message}`);
+    if (b.options) lines.push(reserveNote(b.options.margin_reserve));
     const ph = b.phases;
     if (ph) {
       const f = b.frugal;
@@ -440,6 +441,11 @@
     }
     if (b.computed_on && b.computed_on !== "model") lines.push(` Computed on the ${b.computed_on}; see its verification on the model below.`);
     return el("div", { class: "statement " + (ok ? "good" : "bad") }, ...lines);
+  }
+  // The optimiser worked on requirements tightened by the reserve; the verification checks the requirements themselves.
+  function reserveNote(reserve) {
+    return reserve > 0 ? ` Computed with a margin reserve of ${reserve} (each requirement tightened by ${num(100 * reserve, 3)} % of its scale), ` +
+      "so its purity and worst case are against the tightened requirements; the verification checks the requirements themselves." : "";
   }
   function verificationStatement(v, title) {
     const ok = !v.violates;
