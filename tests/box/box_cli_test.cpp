@@ -85,3 +85,30 @@ TEST(BoxCli, BadOptionsAreInputErrors) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--confidence: must lie strictly between 0 and 1"), std::string::npos) << r.err;
 }
+
+TEST(BoxCli, MarginReserveMaxCornersAndLateStopFlagsAreChecked) {
+  test::TempDir dir;
+  const std::string out = (dir / "b.json").string();
+  auto r = run_cli({"box", test::example("crash2d"), "--margin-reserve", "1.5", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--margin-reserve: must lie in [0, 1)"), std::string::npos) << r.err;
+  r = run_cli({"box", test::example("crash2d"), "--margin-reserve", "0.01", "--mode", "frugal", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--margin-reserve"), std::string::npos) << r.err;
+  r = run_cli({"box", test::example("crash2d"), "--max-corners", "0", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--max-corners"), std::string::npos) << r.err;
+  r = run_cli({"box", test::example("ball-3d-late"), "--late-stop", "fastest", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--late-stop"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));  // refused before anything is written
+  // A valid reserve is recorded in the box file, and the box keeps it on the requirements.
+  r = run_cli({"box", test::example("crash2d"), "--margin-reserve", "0.02", "--space-samples", "0", "-q", "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto box = nlohmann::json::parse(solspace::read_file(out));
+  EXPECT_DOUBLE_EQ(box["options"]["margin_reserve"].get<double>(), 0.02);
+  EXPECT_GE(box["worst_case"]["worst_margin"].get<double>(), 0.0);  // against the tightened requirements
+  r = run_cli({"verify", test::example("crash2d"), "--box", out, "-n", "2000", "--space-samples", "0", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_GE(nlohmann::json::parse(r.out)["worst_case"]["worst_margin"].get<double>(), 0.02 - 1e-6);
+}

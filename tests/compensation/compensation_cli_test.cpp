@@ -154,6 +154,17 @@ TEST(CompensationCli, StepSettingsErrorsNameTheKey) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE((r.out + r.err).find("t.toml" + line), std::string::npos) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("start"), std::string::npos) << r.out << r.err;
+  // The box options' new keys, in the step: each error names its key and line.
+  const auto reserve = tmp.write("r.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nmargin_reserve = 1.5\n");
+  r = run_cli({"check", reserve.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("r.toml" + line), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("margin_reserve"), std::string::npos) << r.out << r.err;
+  const auto starts = tmp.write("l.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nlocal_starts = -1\n");
+  r = run_cli({"check", starts.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("l.toml" + line), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("local_starts"), std::string::npos) << r.out << r.err;
   // start = "box" without a box step before it: an error at the key, before anything runs.
   const auto nobox = tmp.write("u.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nstart = \"box\"\n");
   r = run_cli({"check", nobox.string()});
