@@ -140,35 +140,23 @@ TEST(CompensationCli, StepSettingsErrorsNameTheKey) {
   r = run_cli({"check", q.string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE((r.out + r.err).find("late_grid"), std::string::npos) << r.out << r.err;
-  // The step's keys are on the 4th line after the problem text.
+  // One key of the step (on the 4th line after the problem text): `check`
+  // fails with an error naming the file, that line and `expected`.
   std::string line = ":";
   line += std::to_string(std::count(text.begin(), text.end(), '\n') + 4);
   line += ":";
-  const auto stop = tmp.write("s.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nlate_stop = \"fastest\"\n");
-  r = run_cli({"check", stop.string()});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE((r.out + r.err).find("s.toml" + line), std::string::npos) << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find("late_stop"), std::string::npos) << r.out << r.err;
-  const auto start = tmp.write("t.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nstart = \"plain\"\n");
-  r = run_cli({"check", start.string()});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE((r.out + r.err).find("t.toml" + line), std::string::npos) << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find("start"), std::string::npos) << r.out << r.err;
-  // The box options' new keys, in the step: each error names its key and line.
-  const auto reserve = tmp.write("r.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nmargin_reserve = 1.5\n");
-  r = run_cli({"check", reserve.string()});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE((r.out + r.err).find("r.toml" + line), std::string::npos) << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find("margin_reserve"), std::string::npos) << r.out << r.err;
-  const auto starts = tmp.write("l.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nlocal_starts = -1\n");
-  r = run_cli({"check", starts.string()});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE((r.out + r.err).find("l.toml" + line), std::string::npos) << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find("local_starts"), std::string::npos) << r.out << r.err;
+  auto expect_error_at_key = [&](const std::string& name, const std::string& setting, const std::string& expected) {
+    const auto f = tmp.write(name, text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\n" + setting + "\n");
+    const auto c = run_cli({"check", f.string()});
+    EXPECT_NE(c.exit_code, 0) << setting;
+    EXPECT_NE((c.out + c.err).find(name + line), std::string::npos) << c.out << c.err;
+    EXPECT_NE((c.out + c.err).find(expected), std::string::npos) << c.out << c.err;
+  };
+  expect_error_at_key("s.toml", "late_stop = \"fastest\"", "late_stop");
+  expect_error_at_key("t.toml", "start = \"plain\"", "start");
+  // The box options' new keys, in the step.
+  expect_error_at_key("r.toml", "margin_reserve = 1.5", "margin_reserve");
+  expect_error_at_key("l.toml", "local_starts = -1", "local_starts");
   // start = "box" without a box step before it: an error at the key, before anything runs.
-  const auto nobox = tmp.write("u.toml", text + "[workflow]\n[[workflow.step]]\nkind = \"compensation\"\nstart = \"box\"\n");
-  r = run_cli({"check", nobox.string()});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE((r.out + r.err).find("u.toml" + line), std::string::npos) << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find("needs an earlier 'box' step"), std::string::npos) << r.out << r.err;
+  expect_error_at_key("u.toml", "start = \"box\"", "needs an earlier 'box' step");
 }
