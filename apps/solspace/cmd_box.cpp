@@ -193,8 +193,8 @@ SOLSPACE_COMMAND({"box", "Compute the largest solution box (certified, probabili
                    "frugal mode: the first space-filling sample (default: 4 x (variables + 1))", 2)
       ->each(frugal_given("--frugal-initial"));
   sub.add_option("--seed", o->box.seed, "random seed")->default_str(fmt::format("{}", o->box.seed));
-  sub.add_option("--margin-reserve", o->box.margin_reserve, "certify against the requirements tightened by this many normalised margin units, room for model noise (default 0)");
-  add_count_option(sub, "--max-corners", o->box.worst_case.max_corners, "worst-case search: every corner when there are at most this many, else this many and a descent (default 256)", 1);
+  add_margin_reserve_option(sub, o->box.margin_reserve);
+  add_max_corners_option(sub, o->box.worst_case.max_corners);
   add_count_option(sub, "--budget", o->box.max_evaluations, "evaluation budget (default: 3000 + 1000 x variables; frugal: 1000 + 100 x variables)", 1);
   add_count_option(sub, "--samples-per-iteration", o->box.samples_per_iteration,
                    "designs sampled per iteration (default: max(100, 10 x variables))", 1);

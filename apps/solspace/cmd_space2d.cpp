@@ -84,8 +84,8 @@ SOLSPACE_COMMAND({"space2d", "Compute a 2-D solution space: polygons for the [[s
   sub.add_option("--mode", o->mode, "certified (a worst-case search finds no bad design) or probabilistic")->default_str(o->mode);
   sub.add_option("--seed", o->space.box.seed, "random seed")->default_str("1");
   add_count_option(sub, "--budget", o->space.box.max_evaluations, "evaluations of the 2-D phase (default: 3000 + 1000 x variables)", 1);
-  sub.add_option("--margin-reserve", o->space.box.margin_reserve, "certify against the requirements tightened by this many normalised margin units, room for model noise (default 0)");
-  add_count_option(sub, "--max-corners", o->space.box.worst_case.max_corners, "worst-case search: every corner when there are at most this many, else this many and a descent (default 256)", 1);
+  add_margin_reserve_option(sub, o->space.box.margin_reserve);
+  add_max_corners_option(sub, o->space.box.worst_case.max_corners);
   add_count_option(sub, "--box-budget", o->box_budget, "evaluations of the start box (default: the box optimiser's)", 1);
   add_count_option(sub, "--samples-per-iteration", o->space.box.samples_per_iteration,
                    "designs sampled per iteration (default: max(100, 10 x variables))", 1);

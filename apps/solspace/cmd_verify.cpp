@@ -161,7 +161,7 @@ SOLSPACE_COMMAND({"verify", "Verify a box independently: fresh sample, purity bo
   sub.add_option("--target-purity", o->verify.target_purity, "report P(good fraction >= this)")
       ->default_str(fmt::format("{}", o->verify.target_purity));
   sub.add_flag("--no-search", o->no_search, "skip the worst-case search (sample only)");
-  add_count_option(sub, "--max-corners", o->verify.worst_case.max_corners, "worst-case search: every corner when there are at most this many, else this many and a descent (default 256)", 1);
+  add_max_corners_option(sub, o->verify.worst_case.max_corners);
   add_count_option(sub, "--space-samples", o->verify.space_samples, "design-space samples for the retained solution space (0: skip)", 0)
       ->default_str(fmt::format("{}", o->verify.space_samples));
   add_late_options(sub, o->late);

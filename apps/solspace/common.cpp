@@ -79,6 +79,16 @@ CLI::Option* add_count_option(CLI::App& sub, const std::string& name, int& targe
   return add_integer_option(sub, name, target, help, min, max);
 }
 
+CLI::Option* add_max_corners_option(CLI::App& sub, std::size_t& target) {
+  return add_count_option(sub, "--max-corners", target,
+                          "worst-case search: every corner when there are at most this many, else this many and a descent (default 256)", 1);
+}
+
+CLI::Option* add_margin_reserve_option(CLI::App& sub, double& target) {
+  return sub.add_option("--margin-reserve", target,
+                        "certify against the requirements tightened by this many normalised margin units, room for model noise (default 0)");
+}
+
 CLI::Option* add_threads_option(CLI::App& sub, unsigned& target) {
   const long long limit = 4LL * hardware_threads();
   return add_integer_option(sub, "--threads", target,

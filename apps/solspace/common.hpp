@@ -41,6 +41,10 @@ std::string fmt_num(double v, int significant = 6);
 CLI::Option* add_count_option(CLI::App& sub, const std::string& name, std::size_t& target, const std::string& help,
                       std::size_t min, std::size_t max = kMaxDesignCount);
 CLI::Option* add_count_option(CLI::App& sub, const std::string& name, int& target, const std::string& help, int min, int max);
+// --max-corners (the worst-case search's corner limit) and --margin-reserve,
+// the same on every command that certifies or verifies.
+CLI::Option* add_max_corners_option(CLI::App& sub, std::size_t& target);
+CLI::Option* add_margin_reserve_option(CLI::App& sub, double& target);
 // --threads: 0 (all hardware threads) to 4 times the hardware threads.
 CLI::Option* add_threads_option(CLI::App& sub, unsigned& target);
 

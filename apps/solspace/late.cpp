@@ -57,9 +57,9 @@ void late_from_box_file(const std::string& path, const Problem& problem, LateCli
     o.search.grid = late["grid"].get<std::size_t>();
   }
   if (!o.stop_given && late.contains("stop")) {
-    const auto stop = late["stop"].is_string() ? late_stop_from_string(late["stop"].get<std::string>()) : std::nullopt;
-    if (!stop) throw InputError(fmt::format("{}: late.stop: expected \"first-good\" or \"best\"", path));
-    o.search.stop = *stop;
+    if (!late["stop"].is_string()) throw InputError(fmt::format("{}: late.stop: expected \"first-good\" or \"best\"", path));
+    if (const auto e = parse_late_stop(late["stop"].get<std::string>(), o.search.stop))
+      throw InputError(fmt::format("{}: late.stop: {}", path, e->message));
   }
   if (!o.tolerance_given && late.contains("tolerance")) {
     if (!late["tolerance"].is_number()) throw InputError(fmt::format("{}: late.tolerance: expected a number", path));
@@ -69,11 +69,8 @@ void late_from_box_file(const std::string& path, const Problem& problem, LateCli
 
 std::optional<std::size_t> resolve_late(Problem& problem, LateCliOptions& o) {
   if (o.plain && !o.late.empty()) throw InputError("--plain and --late exclude each other");
-  if (o.stop_given) {
-    const auto stop = late_stop_from_string(o.stop_name);
-    if (!stop) throw InputError(fmt::format("--late-stop: must be first-good or best; found '{}'", o.stop_name));
-    o.search.stop = *stop;
-  }
+  if (o.stop_given)
+    if (const auto e = parse_late_stop(o.stop_name, o.search.stop)) throw InputError("--late-stop: " + e->message);
   if (const auto e = o.search.Validate()) throw InputError(flag_for_key(e->key, {}) + ": " + e->message);
   if (o.plain) {
     for (auto& v : problem.variables) v.late = false;

@@ -54,6 +54,12 @@ FrugalOptions frugal_options(const TomlReader& s) {
   return f;
 }
 
+// The worst-case search's keys, the same in box and verify settings.
+void read_worst_case_keys(const TomlReader& s, WorstCaseOptions& w) {
+  w.max_corners = s.count("max_corners", w.max_corners, 1, kMaxDesignCount);
+  w.local_starts = s.count("local_starts", w.local_starts, 0, 1000);
+}
+
 }  // namespace
 
 const std::vector<std::string>& box_option_keys() {
@@ -75,8 +81,7 @@ BoxOptions read_box_options(const TomlReader& s, const Problem& p) {
   o.min_widths = variable_table(s, "min_width");
   o.weights = variable_table(s, "weight");
   o.frugal = frugal_options(s);
-  o.worst_case.max_corners = s.count("max_corners", o.worst_case.max_corners, 1, kMaxDesignCount);
-  o.worst_case.local_starts = s.count("local_starts", o.worst_case.local_starts, 0, 1000);
+  read_worst_case_keys(s, o.worst_case);
   o.margin_reserve = s.number_or("margin_reserve", o.margin_reserve);
   o.refine_share = s.number_or("refine_share", o.refine_share);
   // Settings that would do nothing are an error, not a silent default.
@@ -99,8 +104,7 @@ VerifyOptions read_verify_options(const TomlReader& s) {
   o.confidence = s.number_or("confidence", o.confidence);
   o.worst_case_search = s.boolean_or("search", o.worst_case_search);
   o.space_samples = s.count("space_samples", o.space_samples, 0, kMaxDesignCount);
-  o.worst_case.max_corners = s.count("max_corners", o.worst_case.max_corners, 1, kMaxDesignCount);
-  o.worst_case.local_starts = s.count("local_starts", o.worst_case.local_starts, 0, 1000);
+  read_worst_case_keys(s, o.worst_case);
   fail_at_key(s, o.Validate());
   return o;
 }

@@ -53,6 +53,13 @@ std::optional<LateStop> late_stop_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<OptionError> parse_late_stop(std::string_view name, LateStop& stop) {
+  const auto s = late_stop_from_string(name);
+  if (!s) return OptionError{"late_stop", fmt::format("must be \"first-good\" or \"best\"; found \"{}\"", name)};
+  stop = *s;
+  return std::nullopt;
+}
+
 std::optional<OptionError> LateSearchOptions::Validate() const {
   if (grid < 2) return OptionError{"late_grid", "must be at least 2 (both ends of the late range)"};
   if (interval_grid < 2) return OptionError{"late_interval_grid", "must be at least 2 (both ends of the late range)"};
@@ -374,12 +381,8 @@ const std::vector<std::string>& late_search_keys() {
 LateSearchOptions read_late_search_options(const TomlReader& table) {
   LateSearchOptions o;
   o.grid = table.count("late_grid", o.grid, 2, 100000);
-  if (table.has("late_stop")) {
-    const std::string name = table.string_or("late_stop", "");
-    const auto stop = late_stop_from_string(name);
-    if (!stop) table.fail("late_stop", fmt::format("must be \"first-good\" or \"best\"; found \"{}\"", name));
-    o.stop = *stop;
-  }
+  if (table.has("late_stop"))
+    if (const auto e = parse_late_stop(table.string_or("late_stop", ""), o.stop)) table.fail(e->key, e->message);
   o.interval_grid = table.count("late_interval_grid", o.interval_grid, 2, 100000);
   o.tolerance = table.number_or("late_tolerance", o.tolerance);
   if (const auto e = o.Validate()) table.fail(e->key, e->message);

@@ -280,16 +280,19 @@ Polygon inside_unit_square(Polygon h, std::size_t max_vertices) {
   return limit_vertices(h, max_vertices);
 }
 
+// Vertex v of `p` moved `step` outward along its bisector (unit coordinates).
+Point2 moved_out(const Polygon& p, std::size_t v, double step) {
+  const Point2 b = vertex_normal(p, v);
+  return {p[v].x + step * b.x, p[v].y + step * b.y};
+}
+
 // A simple polygon's vertices moved `step` outward along their bisectors (as
 // given by `p`), one after the other, inside the unit square, without the
 // convex hull: a move that would make the polygon cross itself is halved or
 // refused (polygon.hpp, move_vertices_simple()).
 Polygon move_simple(const Polygon& p, const std::vector<std::size_t>& vertices, double step, std::size_t max_vertices) {
   std::vector<Point2> targets = p;
-  for (std::size_t i : vertices) {
-    const Point2 b = vertex_normal(p, i);
-    targets[i] = {p[i].x + step * b.x, p[i].y + step * b.y};
-  }
+  for (std::size_t i : vertices) targets[i] = moved_out(p, i, step);
   return limit_vertices_simple(move_vertices_simple(p, targets, {0, 0}, {1, 1}), max_vertices);
 }
 
@@ -308,10 +311,7 @@ ProductSpace grow(const ProductSpace& s, double rate, const std::vector<bool>& f
       continue;
     }
     std::vector<Point2> moved;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Point2 b = vertex_normal(p, i);
-      moved.push_back({p[i].x + rate * b.x, p[i].y + rate * b.y});
-    }
+    for (std::size_t i = 0; i < p.size(); ++i) moved.push_back(moved_out(p, i, rate));
     g.polygon = inside_unit_square(convex_hull(moved), max_vertices);
   }
   t.update_bounds();
@@ -323,9 +323,8 @@ ProductSpace grow(const ProductSpace& s, double rate, const std::vector<bool>& f
 // Non-convex: the polygon with the vertex moved, while it stays simple.
 Polygon move_vertex(const Polygon& p, std::size_t v, double step, std::size_t max_vertices, bool convex) {
   if (!convex) return move_simple(p, {v}, step, max_vertices);
-  const Point2 b = vertex_normal(p, v);
   Polygon q = p;
-  q[v] = {p[v].x + step * b.x, p[v].y + step * b.y};
+  q[v] = moved_out(p, v, step);
   return inside_unit_square(convex_hull(q), max_vertices);
 }
 
@@ -612,9 +611,8 @@ class Run {
           t.groups[k].polygon = move_vertex(p, v, step, o_.max_vertices, o_.convex);
           if (!(polygon_area(t.groups[k].polygon) > polygon_area(p))) continue;
           t.update_bounds();
-          const Point2 n = vertex_normal(p, v);  // where move_vertex took it (its nearest vertex is held)
-          const CornerFocus moved = {{s.groups[k].x, std::clamp(p[v].x + step * n.x, 0.0, 1.0)},
-                                     {s.groups[k].y, std::clamp(p[v].y + step * n.y, 0.0, 1.0)}};
+          const Point2 to = moved_out(p, v, step);  // where move_vertex took it (its nearest vertex is held)
+          const CornerFocus moved = {{s.groups[k].x, std::clamp(to.x, 0.0, 1.0)}, {s.groups[k].y, std::clamp(to.y, 0.0, 1.0)}};
           if (feasible(t, moved)) s = std::move(t), any = true;
         }
       }
@@ -684,7 +682,6 @@ Space2dResult optimize_space2d(const Problem& problem, Evaluator& evaluator, con
   if (const auto e = options.box.Validate(problem)) throw InputError(e->text());
   if (options.max_vertices < 3) throw InputError("max_vertices: must be at least 3");
   if (start_box.dims() != problem.dims()) throw InputError("space2d: the start box does not match the problem's variables");
-  if (const auto e = options.box.Validate(problem)) throw InputError("2-D space options: " + e->text());
   const Problem tightened = with_margin_reserve(problem, options.box.margin_reserve);
   return Run(tightened, evaluator, groups, options, start_box).run();
 }

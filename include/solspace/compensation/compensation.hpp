@@ -38,6 +38,9 @@ enum class LateStop {
 };
 std::string_view to_string(LateStop s);
 std::optional<LateStop> late_stop_from_string(std::string_view name);
+// The stop named in a file or on the command line; an error at "late_stop"
+// for a name that is none.
+std::optional<OptionError> parse_late_stop(std::string_view name, LateStop& stop);
 
 struct LateSearchOptions {
   // Late values evaluated evenly over the late range, both ends included.
